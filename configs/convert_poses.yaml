@@ -1,0 +1,1 @@
+# defaults live in convert_poses.py Config; override here

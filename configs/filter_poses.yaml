@@ -1,0 +1,1 @@
+# defaults live in filter_poses.py Config; override here

@@ -1,0 +1,255 @@
+"""Stage A.1: convert 3D joints of any supported format to the SMPL-24 format.
+
+Reads   any source of common/readers.py (JTA json, trajnet++/Social-Transmotion ndjson, BVH,
+        DeepMimic clips, or a tracks .npz whose joint_format is jta22 / h36m17 / cmu31 /
+        deepmimic / blazepose33 / smpl24).
+Writes  <out>               poses .npz (schema POSES, README "File formats")
+        <out>.report.json   fitting error per joint, swaps fixed
+        <out>.config.yaml   the resolved config
+
+Steps, per person sequence:
+1. map the source joints onto SMPL-24 names (common/skeletons.py); joints the source lacks are
+   NaN for now and marked derived;
+2. left/right swap fix (seed A.1): frames where left and right joints are swapped are detected as
+   an inconsistent left/right configuration between parent and child joints, and swapped back:
+     a. limbs vs their parents: the left elbow/wrist/hand (knee/ankle/foot) must lie on the left
+        of their right counterparts along the shoulder (hip) axis (summed, by a margin);
+     b. upper vs lower body: the shoulder axis must not point against the hip axis;
+     c. whole body: the facing direction (from the hip and shoulder axes) must agree with the
+        walking direction, the feet, and the facing of neighbouring frames; the labelling with
+        the lowest cost is found by dynamic programming over the sequence (2 states per frame);
+3. derive the missing joints geometrically (skeletons.derive_missing);
+4. fit a skeleton with SMPL topology: per-person rest offsets (bone lengths and directions),
+   per-frame local joint rotations (6D parametrisation) and root position, by least squares
+        min  sum_j w_j |FK(offsets, R, root)_j - target_j|^2
+             + lambda_rot |R - I|^2 + lambda_off |offsets - offsets_init|^2
+   with w_j = 1 for joints the source has and `w_derived` for derived ones (Adam, full batch).
+The output pose is the fitted skeleton: pelvis-relative joints (world axes, z up), the pelvis
+trajectory, and the local rotations (quaternions w x y z; rest pose = skeletons.TEMPLATE_REST).
+"""
+import dataclasses
+import json
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from common.config import load_config, save_config
+from common.io import DataError, atomic_write_text, seed_everything
+from common.kinematics import forward_kinematics, mat_to_quat
+from common.readers import read_source
+from common.schema import save
+from common.skeletons import (IDX, LR, SMPL24, SMPL24_PARENTS, TEMPLATE_OFFSETS, body_forward,
+                              derive_missing, map_to_smpl)
+
+
+@dataclasses.dataclass
+class Config:
+    input: str = "demo/demo_tracks.npz"   # source file (or folder for ETH/UCY)
+    format: str = "auto"                  # see common.readers.read_source
+    split: str = ""                       # split for sources that carry none ('' = from folder)
+    out: str = "out/demo_poses.npz"
+    swap_fix: bool = True
+    swap_margin: float = 0.1              # m: a limb is swapped when its children lie this far on
+                                          # the wrong side, summed over the chain (step 2a)
+    beta: float = 1.0                     # cost of a 180 deg facing flip between frames (step 2c)
+    min_speed: float = 0.2                # m/s under which the walking direction is no cue
+    fit_iters: int = 400
+    lr: float = 0.02
+    w_derived: float = 0.05
+    lambda_rot: float = 1e-4
+    lambda_off: float = 1e-2
+    seed: int = 0
+
+
+# ---------------------------------------------------------------- 2. left/right swap fix
+def _swap(t, rows, pairs):
+    for l, r in pairs:
+        t[rows, l], t[rows, r] = t[rows, r].copy(), t[rows, l].copy()
+
+
+def _lateral(t, pair):
+    """Horizontal left-minus-right vector of a joint pair (N, 2), NaN -> 0."""
+    return np.nan_to_num(t[:, pair[0], :2] - t[:, pair[1], :2])
+
+
+def _unit(v):
+    return v / (np.linalg.norm(v, axis=-1, keepdims=True) + 1e-9)
+
+
+def fix_swaps(t, person, frame, root, fps, direct, beta, min_speed, margin):
+    """Swap back left/right-swapped joints of SMPL targets t (N, 24, 3), in place.
+    Rows are sorted by (person, frame). Returns swapped (N,) bool."""
+    n = len(t)
+    before = t.copy()
+    # a. limbs vs their parents
+    for parent, children in (("shoulder", ("elbow", "wrist", "hand")), ("hip", ("knee", "ankle", "foot"))):
+        axis = _unit(_lateral(t, LR[parent]))
+        score = sum((_lateral(t, LR[c]) * axis).sum(-1) for c in children)
+        _swap(t, score < -margin, [LR[c] for c in children])
+    # b. upper body vs lower body: the shoulder and hip axes more than 120 deg apart
+    upper = [LR[s] for s in ("collar", "shoulder", "elbow", "wrist", "hand")]
+    bad = (_unit(_lateral(t, LR["shoulder"])) * _unit(_lateral(t, LR["hip"]))).sum(-1) < -0.5
+    _swap(t, bad, upper)
+    # c. whole body: facing vs walking direction, feet and neighbouring frames
+    facing = body_forward(t)
+    same = np.r_[False, (person[1:] == person[:-1]) & (np.diff(frame) == 1)]
+    dt = 1.0 / fps
+    vel = np.zeros((n, 2))
+    for i in range(n):
+        lo = i - 1 if same[i] else i
+        hi = i + 1 if i + 1 < n and same[i + 1] else i
+        if hi > lo:
+            vel[i] = (root[hi] - root[lo]) / ((hi - lo) * dt)
+    speed = np.linalg.norm(vel, axis=-1)
+    w_walk = np.clip((speed - min_speed) / 0.3, 0.0, 1.0)
+    cue = w_walk * (facing * _unit(vel)).sum(-1)
+    if direct[LR["foot"][0]]:
+        feet = _lateral(t, (LR["foot"][0], LR["ankle"][0])) + _lateral(t, (LR["foot"][1], LR["ankle"][1]))
+        cue = cue + (facing * _unit(feet)).sum(-1)
+    unary = np.stack([(np.abs(cue) - cue) / 2, (np.abs(cue) + cue) / 2], -1)   # cost of state 0/1
+    agree = np.r_[0.0, (facing[1:] * facing[:-1]).sum(-1)]
+    state = np.zeros(n, int)
+    starts = np.flatnonzero(~np.r_[False, person[1:] == person[:-1]])
+    for a, b in zip(starts, np.r_[starts[1:], n]):
+        cost, back = unary[a].copy(), np.zeros((b - a, 2), int)
+        for i in range(a + 1, b):
+            if same[i]:   # pairwise: flipping one frame against the previous costs beta * (1+cos)/2
+                keep, flip = beta * (1 - agree[i]) / 2, beta * (1 + agree[i]) / 2
+                trans = cost[:, None] + np.array([[keep, flip], [flip, keep]])
+                back[i - a] = trans.argmin(0)
+                cost = trans.min(0) + unary[i]
+            else:
+                back[i - a] = cost.argmin()
+                cost = cost.min() + unary[i]
+        s = int(cost.argmin())
+        for i in range(b - 1, a - 1, -1):
+            state[i] = s
+            s = back[i - a][s]
+        if unary[a:b].sum() < 1e-6 and state[a:b].mean() > 0.5:   # no cue at all: majority is right
+            state[a:b] = 1 - state[a:b]
+    _swap(t, state == 1, list(LR.values()))
+    return ~np.all(np.isclose(np.nan_to_num(t), np.nan_to_num(before)), axis=(1, 2))
+
+
+# ---------------------------------------------------------------- 4. skeleton fit
+def rot6d_to_mat(x):
+    a1, a2 = x[..., :3], x[..., 3:]
+    b1 = torch.nn.functional.normalize(a1, dim=-1)
+    b2 = torch.nn.functional.normalize(a2 - (b1 * a2).sum(-1, keepdim=True) * b1, dim=-1)
+    return torch.stack([b1, b2, torch.cross(b1, b2, dim=-1)], -1)
+
+
+def fit_skeleton(target, person_index, n_persons, weights, cfg):
+    """target (N, 24, 3) complete SMPL-24 targets; person_index (N,) in [0, P).
+    Returns joints (N, 24, 3), local rotations (N, 24, 3, 3), offsets (P, 24, 3)."""
+    y = torch.as_tensor(target, dtype=torch.float64)
+    w = torch.as_tensor(weights, dtype=torch.float64)
+    pi = torch.as_tensor(person_index)
+    parents = SMPL24_PARENTS
+    # init: offsets = template directions x each person's median bone lengths; root yaw from hips
+    bone = np.linalg.norm(target - target[:, [max(p, 0) for p in parents]], axis=-1)   # (N, 24)
+    length = np.stack([np.median(bone[person_index == k], 0) for k in range(n_persons)])
+    tdir = TEMPLATE_OFFSETS / (np.linalg.norm(TEMPLATE_OFFSETS, axis=-1, keepdims=True) + 1e-12)
+    off0 = torch.as_tensor(tdir[None] * length[:, :, None])
+    left = target[:, IDX["left_hip"]] - target[:, IDX["right_hip"]]
+    yaw = np.arctan2(-left[:, 0], left[:, 1])
+    r6 = torch.zeros(len(y), 24, 6, dtype=torch.float64)
+    r6[..., 0], r6[..., 4] = 1.0, 1.0
+    r6[:, 0, 0], r6[:, 0, 1] = torch.as_tensor(np.cos(yaw)), torch.as_tensor(np.sin(yaw))
+    r6[:, 0, 3], r6[:, 0, 4] = torch.as_tensor(-np.sin(yaw)), torch.as_tensor(np.cos(yaw))
+    r6.requires_grad_(True)
+    root = y[:, 0].clone().requires_grad_(True)
+    off = off0.clone().requires_grad_(True)
+    eye = torch.eye(3, dtype=torch.float64)
+    opt = torch.optim.Adam([r6, root, off], lr=cfg.lr)
+    for _ in tqdm(range(cfg.fit_iters), desc="fit SMPL-24", leave=False):
+        rot = rot6d_to_mat(r6)
+        joints, _ = forward_kinematics(parents, off[pi], rot, root)
+        loss = ((((joints - y) ** 2).sum(-1) * w).sum(-1).mean()
+                + cfg.lambda_rot * ((rot[:, 1:] - eye) ** 2).sum((-1, -2)).mean()
+                + cfg.lambda_off * ((off - off0) ** 2).sum(-1).mean())
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+    with torch.no_grad():
+        rot = rot6d_to_mat(r6)
+        joints, _ = forward_kinematics(parents, off[pi], rot, root)
+    return joints.numpy(), rot.numpy(), off.detach().numpy()
+
+
+# ---------------------------------------------------------------- main
+def convert(cfg):
+    tracks = read_source(cfg.input, cfg.format, cfg.split or None)
+    fmt = str(tracks["joint_format"])
+    if "joints" not in tracks or fmt == "none":
+        raise DataError(f"{cfg.input}: the source has no 3D joints to convert")
+    try:
+        target, direct = map_to_smpl(tracks["joints"].astype(np.float64), fmt)
+    except ValueError as e:
+        raise DataError(f"{cfg.input}: {e}") from None
+    n = len(target)
+    valid = tracks.get("pose_valid", np.ones(n, bool))
+    if not valid.any():
+        raise DataError(f"{cfg.input}: no row has a valid pose")
+    swapped = np.zeros(n, bool)
+    if cfg.swap_fix:
+        rows = np.flatnonzero(valid)
+        sub = target[rows]
+        swapped[rows] = fix_swaps(sub, tracks["person"][rows], tracks["frame"][rows],
+                                  tracks["root"][rows].astype(np.float64), float(tracks["fps"]),
+                                  direct, cfg.beta, cfg.min_speed, cfg.swap_margin)
+        target[rows] = sub
+    target = derive_missing(target)
+
+    rows = np.flatnonzero(valid)
+    persons, person_index = np.unique(tracks["person"][rows], return_inverse=True)
+    weights = np.where(direct, 1.0, cfg.w_derived)
+    joints, rot, offsets = fit_skeleton(target[rows], person_index, len(persons), weights, cfg)
+
+    pose = np.zeros((n, 24, 3)); pelvis = np.zeros((n, 3)); quat = np.tile([1.0, 0, 0, 0], (n, 24, 1))
+    err = np.zeros((n, 24))
+    pelvis[rows] = joints[:, 0]
+    pose[rows] = joints - joints[:, :1]
+    quat[rows] = mat_to_quat(rot)
+    err[rows] = np.linalg.norm(joints - target[rows], axis=-1)
+    out = {k: v for k, v in tracks.items() if k not in ("joints", "joint_format", "pose_valid")}
+    out.update({"joint_format": np.asarray("smpl24"), "pose": pose.astype(np.float32),
+                "pelvis": pelvis.astype(np.float32), "rotations": quat.astype(np.float32),
+                "skeleton_person": persons.astype(np.int64),
+                "skeleton_offsets": offsets.astype(np.float32), "derived": ~direct,
+                "fit_error": err.astype(np.float32), "swap_fixed": swapped, "pose_valid": valid})
+    e = err[rows]
+    report = {
+        "input": cfg.input, "source_format": fmt, "rows": int(n), "persons": int(len(persons)),
+        "swaps_fixed": int(swapped.sum()),
+        "fit_error_mean_m": {"source_joints": float(e[:, direct].mean()),
+                             "derived_joints": float(e[:, ~direct].mean()) if (~direct).any() else None},
+        "fit_error_per_joint_m": {name: {"mean": float(e[:, j].mean()), "max": float(e[:, j].max()),
+                                         "derived": bool(not direct[j])}
+                                  for j, name in enumerate(SMPL24)},
+    }
+    return out, report
+
+
+def main(argv=None):
+    cfg = load_config(Config, argv, __doc__.splitlines()[0], "configs/convert_poses.yaml")
+    seed_everything(cfg.seed)
+    out, report = convert(cfg)
+    save(cfg.out, out, "poses")
+    atomic_write_text(cfg.out + ".report.json", json.dumps(report, indent=1))
+    save_config(cfg, cfg.out)
+    print(f"convert_poses: {report['rows']} poses of {report['persons']} persons "
+          f"({report['source_format']} -> smpl24) -> {cfg.out}")
+    print(f"  left/right swaps fixed: {report['swaps_fixed']} frames")
+    fe = report["fit_error_mean_m"]
+    print(f"  fit error, mean over source joints: {100 * fe['source_joints']:.2f} cm"
+          + (f"; derived joints: {100 * fe['derived_joints']:.2f} cm" if fe["derived_joints"] is not None else ""))
+    return report
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except DataError as e:
+        raise SystemExit(f"convert_poses: error: {e}")

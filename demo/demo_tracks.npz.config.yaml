@@ -1,0 +1,14 @@
+out_dir: demo
+seed: 0
+fps: 2.5
+scenes: 5
+people_per_scene: 12
+min_frames: 40
+max_frames: 70
+p_runner: 0.15
+p_stander: 0.15
+p_swap: 0.04
+p_jitter: 0.03
+p_lying: 0.01
+p_sitter: 0.15
+pose_noise: 0.01

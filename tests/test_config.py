@@ -1,0 +1,37 @@
+import dataclasses
+
+import pytest
+import yaml
+
+from common.config import load_config, save_config
+from common.io import DataError
+
+
+@dataclasses.dataclass
+class Cfg:
+    alpha: float = 0.5
+    name: str = "a"
+    items: tuple = ("x",)
+
+
+def test_yaml_then_set_then_flags(tmp_path):
+    f = tmp_path / "c.yaml"
+    f.write_text("alpha: 2.0\nname: from_yaml\n")
+    cfg = load_config(Cfg, ["--config", str(f), "--set", "alpha=3", "--items", "[p, q]"])
+    assert cfg.alpha == 3 and cfg.name == "from_yaml" and list(cfg.items) == ["p", "q"]
+
+
+def test_unknown_key_is_an_error():
+    with pytest.raises(DataError, match="unknown config key"):
+        load_config(Cfg, ["--set", "beta=1"])
+
+
+def test_missing_config_file(tmp_path):
+    with pytest.raises(DataError, match="config file not found"):
+        load_config(Cfg, ["--config", str(tmp_path / "nope.yaml")])
+
+
+def test_saved_beside_output(tmp_path):
+    out = tmp_path / "result.npz"
+    save_config(Cfg(alpha=7.0), out)
+    assert yaml.safe_load(open(str(out) + ".config.yaml"))["alpha"] == 7.0

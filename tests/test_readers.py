@@ -1,0 +1,198 @@
+import os
+
+import numpy as np
+import pytest
+
+from common.io import DataError
+from common.readers import (deepmimic_fk, load_deepmimic_frames, read_bvh, read_eth_ucy,
+                            read_jta_json, read_ndjson, read_source, shipped_motion)
+from common.skeletons import DEEPMIMIC_MOTION_DOFS, LAYOUTS
+from common.windows import build_windows
+from conftest import shared
+from fixtures import smpl_to, two_walkers, write_jta_json, write_ndjson
+
+
+# ---------------------------------------------------------------- ETH / UCY
+@pytest.mark.parametrize("scene,count", [("eth", 364), ("hotel", 1197), ("zara1", 2356), ("zara2", 5910)])
+def test_eth_ucy_real_test_windows(scene, count):
+    t = read_eth_ucy(shared("eth_ucy", scene, "test"))
+    assert set(t["split"]) == {"test"} and float(t["fps"]) == 2.5
+    w = build_windows(t, 8, 12, 2.5)
+    assert len(w["obs"]) == count          # the Social-GAN sample counts (data README)
+
+
+def test_eth_ucy_real_splits():
+    t = read_eth_ucy(shared("eth_ucy", "zara1"))
+    assert set(t["split"]) == {"train", "val", "test"}
+    assert "crowds_zara01" in set(t["scene"][t["split"] == "test"])
+
+
+def test_eth_ucy_fixture(tmp_path):
+    f = tmp_path / "scene.txt"
+    f.write_text("".join(f"{10 * k}\t1\t{0.5 * k}\t1.0\n{10 * k}\t2\t0.0\t{0.4 * k}\n" for k in range(25)))
+    t = read_eth_ucy(str(f))
+    assert list(np.unique(t["frame"])) == list(range(25))
+    assert np.allclose(t["root"][t["person"] == t["person"][0]][:3, 0], [0, 0.5, 1.0])
+
+
+@pytest.mark.parametrize("text,msg", [("0 1 2\n10 1 2\n", "4 columns"), ("", "empty"),
+                                      ("0 1 nan 2\n", "NaN"), ("0 1 a b\n", "not a")])
+def test_eth_ucy_bad_input(tmp_path, text, msg):
+    f = tmp_path / "bad.txt"
+    f.write_text(text)
+    with pytest.raises(DataError, match=msg) as e:
+        read_eth_ucy(str(f))
+    assert "bad.txt" in str(e.value)
+
+
+# ---------------------------------------------------------------- JTA json / ndjson
+def test_jta_json_camera_to_ground(tmp_path, walk_smpl):
+    a, b = two_walkers(walk_smpl)
+    path = tmp_path / "seq_1.json"
+    write_jta_json(path, [a, b])
+    t = read_jta_json(str(path))
+    assert str(t["joint_format"]) == "jta22" and t["joints"].shape == (2 * len(a), 22, 3)
+    true = smpl_to("jta22", a)
+    got = t["joints"][t["person"] == 0]
+    # heights come back up to the ankle-plane offset; distances are kept
+    dz = got[..., 2] - true[..., 2]
+    assert np.abs(dz - np.median(dz)).max() < 0.03
+    assert np.allclose(np.linalg.norm(got[:, 0] - got[:, 21], axis=-1),
+                       np.linalg.norm(true[:, 0] - true[:, 21], axis=-1), atol=1e-4)
+    assert (got[..., 0, 2] > got[..., 21, 2] + 1.0).all()        # head top well above the ankle
+
+
+def test_ndjson_variants(tmp_path, walk_smpl):
+    a, b = two_walkers(walk_smpl[::12])
+    for variant, fmt in (("trajnet", "none"), ("jta", "jta22"), ("jrdb", "blazepose33")):
+        p = tmp_path / f"{variant}.ndjson"
+        write_ndjson(p, [a, b], variant)
+        t = read_ndjson(str(p), variant)
+        assert str(t["joint_format"]) == fmt and float(t["fps"]) == 2.5
+        assert list(np.unique(t["frame"])) == list(range(len(a)))      # frame step 12 removed
+        if variant == "jrdb":
+            assert t["pose_valid"].sum() == len(t["pose_valid"]) - 2    # null keypoints at f=1
+    bad = tmp_path / "bad.ndjson"
+    bad.write_text('{"track": {"f": 0, "p": 1, "x": 1.0}}\n')
+    with pytest.raises(DataError, match="lacks field 'y'"):
+        read_ndjson(str(bad))
+
+
+# ---------------------------------------------------------------- BVH
+def test_bvh_real_cmu():
+    t = read_bvh(shared("cmu_mocap", "07_01.bvh"))
+    assert abs(float(t["fps"]) - 120) < 0.01 and len(t["frame"]) == 316       # frame 0 skipped
+    r = t["root"]
+    speed = np.linalg.norm(r[-1] - r[0]) / (len(r) / float(t["fps"]))
+    assert abs(speed - 1.37) < 0.05                                            # data README
+    hips = t["joints"][:, 0, 2].mean()
+    assert 0.8 < hips < 1.05
+    head = LAYOUTS["cmu31"].index("Head")
+    assert (t["joints"][:, head, 2] > hips + 0.3).all()
+
+
+def bvh_text(scale, frames=3, seed=None):
+    """A CMU-skeleton BVH with leg offsets of a 0.85 m leg, lengths multiplied by 1/scale;
+    with a seed, smooth random joint rotations (+-25 deg)."""
+    names = LAYOUTS["cmu31"]
+    kids = {"Hips": ["LHipJoint", "RHipJoint", "LowerBack"], "LHipJoint": ["LeftUpLeg"],
+            "LeftUpLeg": ["LeftLeg"], "LeftLeg": ["LeftFoot"], "LeftFoot": ["LeftToeBase"],
+            "RHipJoint": ["RightUpLeg"], "RightUpLeg": ["RightLeg"], "RightLeg": ["RightFoot"],
+            "RightFoot": ["RightToeBase"], "LowerBack": ["Spine"], "Spine": ["Spine1"],
+            "Spine1": ["Neck", "LeftShoulder", "RightShoulder"], "Neck": ["Neck1"], "Neck1": ["Head"],
+            "LeftShoulder": ["LeftArm"], "LeftArm": ["LeftForeArm"], "LeftForeArm": ["LeftHand"],
+            "LeftHand": ["LeftFingerBase", "LThumb"], "LeftFingerBase": ["LeftHandIndex1"],
+            "RightShoulder": ["RightArm"], "RightArm": ["RightForeArm"], "RightForeArm": ["RightHand"],
+            "RightHand": ["RightFingerBase", "RThumb"], "RightFingerBase": ["RightHandIndex1"]}
+    off = {"LeftUpLeg": (0.1, -0.05, 0), "LeftLeg": (0, -0.43, 0), "LeftFoot": (0, -0.42, 0),
+           "RightUpLeg": (-0.1, -0.05, 0), "RightLeg": (0, -0.43, 0), "RightFoot": (0, -0.42, 0),
+           "Spine": (0, 0.12, 0), "Spine1": (0, 0.15, 0), "Neck1": (0, 0.2, 0), "Head": (0, 0.1, 0),
+           "LeftArm": (0.18, 0.0, 0), "LeftForeArm": (0.27, 0, 0), "LeftHand": (0.25, 0, 0),
+           "RightArm": (-0.18, 0, 0), "RightForeArm": (-0.27, 0, 0), "RightHand": (-0.25, 0, 0)}
+    lines = ["HIERARCHY"]
+
+    def emit(n, depth):
+        o = np.array(off.get(n, (0.0, 0.0, 0.05))) / scale
+        lines.append("  " * depth + ("ROOT " if n == "Hips" else "JOINT ") + n)
+        lines.append("  " * depth + "{")
+        lines.append("  " * depth + f"  OFFSET {o[0]:.5f} {o[1]:.5f} {o[2]:.5f}")
+        lines.append("  " * depth + ("  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation"
+                                     if n == "Hips" else "  CHANNELS 3 Zrotation Yrotation Xrotation"))
+        for k in kids.get(n, []):
+            emit(k, depth + 1)
+        if n not in kids:
+            lines.append("  " * depth + "  End Site\n" + "  " * depth + "  {\n" + "  " * depth
+                         + "    OFFSET 0 0.05 0\n" + "  " * depth + "  }")
+        lines.append("  " * depth + "}")
+    emit("Hips", 0)
+    width = 6 + 3 * (len(names) - 1)
+    lines += ["MOTION", f"Frames: {frames}", "Frame Time: 0.0333333"]
+    for f in range(frames):
+        row = np.zeros(width)
+        row[:3] = np.array([0.0, 0.9, 0.05 * f]) / scale
+        if seed is not None:
+            phase = np.random.default_rng(seed).uniform(0, 2 * np.pi, width - 3)
+            row[3:] = 25 * np.sin(phase + 0.2 * f)
+        lines.append(" ".join(f"{v:.5f}" for v in row))
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("scale,units", [(1.0, "m"), (0.01, "cm"), (0.0254, "inch"), (0.0254 / 0.45, "cmu")])
+def test_bvh_units_detected(tmp_path, scale, units):
+    p = tmp_path / "x.bvh"
+    p.write_text(bvh_text(scale))
+    t = read_bvh(str(p), skip_first=False)
+    assert abs(t["joints"][0, 0, 2] - 0.9) < 1e-3            # hips 0.9 m up whatever the units
+    assert abs(float(t["fps"]) - 30) < 0.01
+
+
+def test_bvh_bad_input(tmp_path):
+    p = tmp_path / "other.bvh"
+    p.write_text(bvh_text(1.0).replace("LeftToeBase", "LeftToe"))
+    with pytest.raises(DataError, match="unknown joint format"):
+        read_bvh(str(p))
+    p.write_text("HIERARCHY\nROOT Hips\n")
+    with pytest.raises(DataError, match="not a BVH"):
+        read_bvh(str(p))
+
+
+# ---------------------------------------------------------------- DeepMimic clips
+def test_deepmimic_fk_matches_pybullet():
+    import pybullet as pb
+    import pybullet_data
+    from common.kinematics import Y_UP_TO_Z_UP
+    frames = load_deepmimic_frames(shipped_motion("humanoid3d_walk.txt"))[::7]
+    ours, _ = deepmimic_fk(frames)
+    cid = pb.connect(pb.DIRECT)
+    try:
+        body = pb.loadURDF(os.path.join(pybullet_data.getDataPath(), "humanoid/humanoid.urdf"),
+                           globalScaling=0.25, useFixedBase=True, physicsClientId=cid)
+        link = {pb.getJointInfo(body, j, physicsClientId=cid)[1].decode(): j
+                for j in range(pb.getNumJoints(body, physicsClientId=cid))}
+        names = LAYOUTS["deepmimic"]
+        for k, fr in enumerate(frames):
+            w, x, y, z = fr[4:8]
+            pb.resetBasePositionAndOrientation(body, fr[1:4], [x, y, z, w], physicsClientId=cid)
+            col = 8
+            for j, dof in DEEPMIMIC_MOTION_DOFS:
+                v = fr[col:col + dof]
+                pb.resetJointStateMultiDof(body, link[names[j]],
+                                           [v[1], v[2], v[3], v[0]] if dof == 4 else [v[0]],
+                                           physicsClientId=cid)
+                col += dof
+            for j in range(15):
+                pos = np.array(pb.getLinkState(body, link[names[j]], computeForwardKinematics=True,
+                                               physicsClientId=cid)[4])
+                assert np.allclose(pos @ Y_UP_TO_Z_UP.T, ours[k, j], atol=2e-3), (k, names[j])
+    finally:
+        pb.disconnect(cid)
+
+
+def test_read_source_dispatch(tmp_path):
+    t = read_source(shipped_motion("humanoid3d_walk.txt"))
+    assert str(t["joint_format"]) == "deepmimic" and abs(float(t["fps"]) - 30) < 0.01
+    with pytest.raises(DataError, match="not found"):
+        read_source(str(tmp_path / "missing.bvh"))
+    (tmp_path / "x.weird").write_text("1")
+    with pytest.raises(DataError, match="unknown input format"):
+        read_source(str(tmp_path / "x.weird"))
