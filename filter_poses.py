@@ -29,9 +29,8 @@ import numpy as np
 
 from common.config import load_config, save_config
 from common.io import DataError, atomic_write_text, seed_everything
-from common.kinematics import axis_rotation, yaw_of
 from common.schema import load, save
-from common.skeletons import IDX, body_forward
+from common.skeletons import IDX, heading_aligned
 
 FILTERS = ("rule", "consistency", "action")
 
@@ -60,12 +59,6 @@ def rule_filter(pose, m):
           & (pelvis > z[:, IDX["left_ankle"]] + m) & (pelvis > z[:, IDX["right_ankle"]] + m)
           & (pelvis < z[:, IDX["left_shoulder"]] - m) & (pelvis < z[:, IDX["right_shoulder"]] - m))
     return ~ok
-
-
-def heading_aligned(pose):
-    """Rotate each pelvis-relative pose (N, 24, 3) about z so that it faces +x."""
-    rot = axis_rotation("z", -yaw_of(body_forward(pose)))        # (N, 3, 3)
-    return np.einsum("nij,nkj->nki", rot, pose)
 
 
 def consistency_filter(pose, person, frame, window, z_threshold, min_joints):

@@ -54,6 +54,14 @@ def load_config(cfg_cls, argv=None, description=None, default_yaml=None):
     unknown = sorted(set(values) - set(names))
     if unknown:
         raise DataError(f"unknown config key(s) {unknown}; known keys: {names}")
+    defaults = {f.name: f.default for f in dataclasses.fields(cfg_cls)}
+    for key, value in values.items():   # '5e-5' is a string to YAML 1.1: coerce to the field's type
+        kind = type(defaults[key])
+        if kind in (int, float) and isinstance(value, (str, int, float)) and not isinstance(value, bool):
+            try:
+                values[key] = kind(value) if kind is float else int(value)
+            except ValueError:
+                raise DataError(f"config key {key}: expected a number, got {value!r}") from None
     return cfg_cls(**values)
 
 

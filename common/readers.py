@@ -343,6 +343,13 @@ def deepmimic_fk(frames):
     return pos @ Y_UP_TO_Z_UP.T, local
 
 
+def deepmimic_smpl24(frames):
+    """DeepMimic motion frames (T, 44) -> SMPL-24 world joints (T, 24, 3), z-up."""
+    from common.skeletons import derive_missing, map_to_smpl
+    world, _ = deepmimic_fk(frames)
+    return derive_missing(map_to_smpl(world, "deepmimic")[0])
+
+
 def shipped_motion(name):
     """Path of a mocap clip shipped in pybullet_data/data/motions (e.g. 'humanoid3d_walk.txt')."""
     import pybullet_data

@@ -10,6 +10,8 @@ midpoints and derived joints are marked derived in the output.
 """
 import numpy as np
 
+from common.kinematics import axis_rotation, yaw_of
+
 SMPL24 = ["pelvis", "left_hip", "right_hip", "spine1", "left_knee", "right_knee", "spine2",
           "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot", "neck", "left_collar",
           "right_collar", "head", "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
@@ -153,6 +155,12 @@ def map_to_smpl(joints, joint_format):
         else:
             out[..., IDX[smpl], :] = 0.5 * (joints[..., names[src[0]], :] + joints[..., names[src[1]], :])
     return out, direct
+
+
+def heading_aligned(pose):
+    """Rotate each pelvis-relative pose (N, 24, 3) about z so that it faces +x."""
+    rot = axis_rotation("z", -yaw_of(body_forward(pose)))        # (N, 3, 3)
+    return np.einsum("nij,nkj->nki", rot, pose)
 
 
 def derive_missing(t):

@@ -28,9 +28,9 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from common.config import load_config, save_config  # noqa: E402
 from common.io import DataError, atomic_save_npz, atomic_write_text, seed_everything  # noqa: E402
 from common.kinematics import axis_rotation, yaw_of  # noqa: E402
-from common.readers import deepmimic_fk, load_deepmimic_frames, make_tracks, shipped_motion  # noqa: E402
+from common.readers import deepmimic_smpl24, load_deepmimic_frames, make_tracks, shipped_motion  # noqa: E402
 from common.schema import save  # noqa: E402
-from common.skeletons import IDX, LR, derive_missing, map_to_smpl  # noqa: E402
+from common.skeletons import IDX, LR  # noqa: E402
 
 
 @dataclasses.dataclass
@@ -60,9 +60,7 @@ def clip_local_poses(name):
     """SMPL-24 joints of a clip relative to the pelvis ground point, facing +x: (T, 24, 3),
     the clip's speed [m/s] and cycle duration [s]."""
     frames = load_deepmimic_frames(shipped_motion(name))
-    world, _ = deepmimic_fk(frames)
-    smpl, _ = map_to_smpl(world, "deepmimic")
-    smpl = derive_missing(smpl)
+    smpl = deepmimic_smpl24(frames)
     left = smpl[:, IDX["left_hip"]] - smpl[:, IDX["right_hip"]]
     yaw = yaw_of(np.stack([left[:, 1], -left[:, 0]], -1))
     local = smpl.copy()

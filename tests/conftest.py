@@ -20,10 +20,8 @@ def shared(*parts):
 @pytest.fixture(scope="session")
 def walk_smpl():
     """SMPL-24 world joints (T, 24, 3) of the shipped DeepMimic walk clip, z-up metres."""
-    from common.readers import deepmimic_fk, load_deepmimic_frames, shipped_motion
-    from common.skeletons import derive_missing, map_to_smpl
-    world, _ = deepmimic_fk(load_deepmimic_frames(shipped_motion("humanoid3d_walk.txt")))
-    return derive_missing(map_to_smpl(world, "deepmimic")[0])
+    from common.readers import deepmimic_smpl24, load_deepmimic_frames, shipped_motion
+    return deepmimic_smpl24(load_deepmimic_frames(shipped_motion("humanoid3d_walk.txt")))
 
 
 @pytest.fixture

@@ -21,6 +21,12 @@ def test_yaml_then_set_then_flags(tmp_path):
     assert cfg.alpha == 3 and cfg.name == "from_yaml" and list(cfg.items) == ["p", "q"]
 
 
+def test_numbers_are_coerced_to_the_field_type():
+    assert load_config(Cfg, ["--alpha", "5e-5"]).alpha == 5e-5
+    with pytest.raises(DataError, match="expected a number"):
+        load_config(Cfg, ["--alpha", "fast"])
+
+
 def test_unknown_key_is_an_error():
     with pytest.raises(DataError, match="unknown config key"):
         load_config(Cfg, ["--set", "beta=1"])

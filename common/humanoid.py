@@ -1,0 +1,392 @@
+"""The locomotion environment: the DeepMimic humanoid of pybullet_data following a root trajectory.
+
+Used by train_locomotion.py (PPO), evaluate.py locomotion (rollouts of case files) and, later,
+train_locoval.py (labels). PyBullet DIRECT mode, flat ground, 240 Hz simulation, 30 Hz control,
+stable PD (`STABLE_PD_CONTROL`) re-issued every substep, as the pretrained DeepMimic walk needs.
+
+Frames: inside, the simulation is DeepMimic's (y up, humanoid loaded with globalScaling 0.25);
+everything this module takes or returns is the project's world: z up, metres, (x, y) on the ground
+(`yup_to_world`: (x, y, z) -> (x, -z, y)). A heading (yaw) is the angle of the body's forward axis
+on the ground.
+
+Observation = DeepMimic's 197 numbers (phase, root height, then for the 15 links position and
+rotation (w x y z) relative to the root in the heading frame, then their linear and angular
+velocities), exactly as the shipped policies were trained on, followed by the task: the target
+root positions 0, 0.4, ..., 4.8 s ahead (13 points, PACER used 15 points 0.4 s apart) relative to
+the root in the heading frame (26 numbers). Reward (PACER's structure):
+    r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
+d = root-to-target distance on the ground; theta_j = angle between joint j's rotation and the walk
+clip's at the current phase (DeepMimic's pose term); tau from the PD law (stable PD reports no
+torques). Episodes end when a body part other than the feet touches the ground (a fall) or, in
+training, when the root is more than `max_dist` from the target.
+"""
+import dataclasses
+import json
+import math
+import os
+
+import numpy as np
+
+# pybullet link indices of the humanoid loaded with URDF_MAINTAIN_LINK_ORDER (= DeepMimic's order)
+PB_LINKS = ["root", "chest", "neck", "right_hip", "right_knee", "right_ankle", "right_shoulder",
+            "right_elbow", "right_wrist", "left_hip", "left_knee", "left_ankle", "left_shoulder",
+            "left_elbow", "left_wrist"]
+# controlled joints in DeepMimic's motion / action order
+JOINTS = ["chest", "neck", "right_hip", "right_knee", "right_ankle", "right_shoulder", "right_elbow",
+          "left_hip", "left_knee", "left_ankle", "left_shoulder", "left_elbow"]
+JOINT_IDS = [PB_LINKS.index(n) for n in JOINTS]
+DOFS = [4, 4, 4, 1, 4, 4, 1, 4, 1, 4, 4, 1]
+KP = [1000, 100, 500, 500, 400, 400, 300, 500, 500, 400, 400, 300]
+KD = [100, 10, 50, 50, 40, 40, 30, 50, 50, 40, 40, 30]
+MAX_FORCE = [200, 50, 200, 150, 90, 100, 60, 200, 150, 90, 100, 60]
+STYLE_W = np.array([0.10416, 0.0625, 0.10416, 0.0625, 0.041666, 0.0625, 0.0416, 0.10416, 0.0625,
+                    0.0416, 0.0625, 0.0416])        # DeepMimic's pose weights of these joints
+SPHERICAL = [k for k, d in enumerate(DOFS) if d == 4]
+REVOLUTE = [k for k, d in enumerate(DOFS) if d == 1]
+_COLS = np.cumsum([0] + DOFS[:-1])                      # first action column of each joint
+SPHERICAL_COLS = np.array([np.arange(_COLS[k], _COLS[k] + 4) for k in SPHERICAL])
+REVOLUTE_COLS = [int(_COLS[k]) for k in REVOLUTE]
+_GAINS = tuple(np.asarray(x, float) for x in (KP, KD, MAX_FORCE))
+FEET = {PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")}
+SIM_HZ, CONTROL_HZ = 240, 30
+SUBSTEPS = SIM_HZ // CONTROL_HZ
+TASK_POINTS, TASK_DT = 13, 0.4
+STATE_SIZE, TASK_SIZE = 197, 2 * 13
+CLIPS = ["humanoid3d_walk.txt", "humanoid3d_run.txt", "walker/0walk_forward.txt",
+         "walker/turn_left0.txt", "walker/turn_left1.txt", "walker/turn_right0.txt",
+         "walker/turn_right1.txt"]
+
+
+def yup_to_world(v):
+    v = np.asarray(v, dtype=np.float64)
+    return np.stack([v[..., 0], -v[..., 2], v[..., 1]], -1)
+
+
+# ---------------------------------------------------------------- quaternions (x y z w, pybullet)
+def qmul(a, b):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by + ay * bw + az * bx - ax * bz,
+                     aw * bz + az * bw + ax * by - ay * bx, aw * bw - ax * bx - ay * by - az * bz], -1)
+
+
+def qconj(q):
+    q = np.asarray(q, float)
+    return np.concatenate([-q[..., :3], q[..., 3:]], -1)
+
+
+def qrot(q, v):
+    """Rotate vectors v (..., 3) by quaternions q (..., 4)."""
+    qv = np.concatenate([np.asarray(v, float), np.zeros(np.shape(v)[:-1] + (1,))], -1)
+    return qmul(qmul(q, qv), qconj(q))[..., :3]
+
+
+def qangle(q):
+    """Rotation angle of quaternions (..., 4) in [0, pi]."""
+    return 2 * np.arccos(np.clip(np.abs(np.asarray(q)[..., 3]), 0, 1))
+
+
+def qlog(q):
+    """Axis * angle (..., 3) of quaternions, the short way round."""
+    q = np.asarray(q, float) * np.where(np.asarray(q)[..., 3:] < 0, -1, 1)
+    s = np.linalg.norm(q[..., :3], axis=-1, keepdims=True)
+    ang = 2 * np.arctan2(s, q[..., 3:])
+    return np.where(s > 1e-9, q[..., :3] / np.maximum(s, 1e-12) * ang, 2 * q[..., :3])
+
+
+def qyaw_yup(angle):
+    """Rotation about the y (up) axis of the simulation."""
+    return np.stack([np.zeros_like(angle), np.sin(angle / 2), np.zeros_like(angle), np.cos(angle / 2)], -1)
+
+
+def heading_yup(orn):
+    """DeepMimic's heading of a root rotation: angle of its x axis about y (= world yaw)."""
+    x, y, z, w = orn
+    return math.atan2(-2 * (x * z - w * y), 1 - 2 * (y * y + z * z))
+
+
+# ---------------------------------------------------------------- initial states from mocap
+@dataclasses.dataclass
+class State:
+    """A full humanoid state in the simulation frame (y up)."""
+    base_pos: np.ndarray          # (3,)
+    base_orn: np.ndarray          # (4,) x y z w
+    base_vel: np.ndarray          # (3,)
+    base_ang_vel: np.ndarray      # (3,)
+    joint_rot: list               # 12 x ((4,) quaternion or (1,) angle), JOINTS order
+    joint_vel: list               # 12 x ((3,) or (1,)) in the joint frames
+    phase: float = 0.0
+
+
+class MotionLibrary:
+    """The shipped mocap clips, as states of the humanoid at any time of any clip."""
+
+    def __init__(self, clips=CLIPS):
+        import pybullet_data
+        self.clips = {}
+        for name in clips:
+            with open(os.path.join(pybullet_data.getDataPath(), "data", "motions", name)) as f:
+                frames = np.asarray(json.load(f)["Frames"], float)
+            self.clips[name] = frames
+        self.names = list(self.clips)
+
+    def duration(self, name):
+        return float(self.clips[name][:-1, 0].sum())
+
+    @staticmethod
+    def _split(frame):
+        """A 44-number motion frame -> base pos, base orn (xyzw), 12 joint rotations."""
+        pos, orn = frame[1:4], np.r_[frame[5:8], frame[4]]
+        rots, col = [], 8
+        for d in DOFS:
+            v = frame[col:col + d]
+            rots.append(np.r_[v[1:], v[0]] if d == 4 else v.copy())
+            col += d
+        return pos, orn, rots
+
+    def state(self, name, t):
+        """State at time t (s) of a clip, looping; velocities by finite differences."""
+        frames = self.clips[name]
+        dt = frames[0, 0]
+        n = len(frames) - 1
+        cycle = n * dt
+        tt = t % cycle
+        i = min(int(tt / dt), n - 1)
+        a = (tt - i * dt) / dt
+        p0, o0, r0 = self._split(frames[i])
+        p1, o1, r1 = self._split(frames[i + 1])
+        o1 = o1 if np.dot(o0, o1) >= 0 else -o1
+        orn = o0 + a * (o1 - o0)
+        rots, vels = [], []
+        for q0, q1, d in zip(r0, r1, DOFS):
+            if d == 4:
+                q1 = q1 if np.dot(q0, q1) >= 0 else -q1
+                q = q0 + a * (q1 - q0)
+                rots.append(q / np.linalg.norm(q))
+                vels.append(qlog(qmul(qconj(q0), q1)) / dt)
+            else:
+                rots.append(q0 + a * (q1 - q0))
+                vels.append((q1 - q0) / dt)
+        cycles = math.floor(t / cycle)
+        base = p0 + a * (p1 - p0) + cycles * (frames[-1, 1:4] - frames[0, 1:4])
+        return State(base, orn / np.linalg.norm(orn), (p1 - p0) / dt,
+                     qlog(qmul(o1, qconj(o0))) / dt, rots, vels, phase=tt / cycle)
+
+    def sample(self, rng, names=None):
+        name = names[rng.integers(len(names))] if names else self.names[rng.integers(len(self.names))]
+        return self.state(name, rng.uniform(0, self.duration(name))), name
+
+
+def place(state, xy, yaw, velocity=None):
+    """Move a state to ground position xy (world), turn it to heading yaw; optionally replace its
+    horizontal root velocity by `velocity` (world, (2,))."""
+    turn = qyaw_yup(np.float64(yaw - heading_yup(state.base_orn)))
+    vel = qrot(turn, state.base_vel)
+    if velocity is not None:
+        vel = np.array([velocity[0], vel[1], -velocity[1]])
+    return dataclasses.replace(
+        state, base_pos=np.array([xy[0], state.base_pos[1], -xy[1]]),
+        base_orn=qmul(turn, state.base_orn), base_vel=vel, base_ang_vel=qrot(turn, state.base_ang_vel))
+
+
+class InitialStates:
+    """Mocap frames of the shipped clips, as humanoid states and as heading-aligned SMPL-24 poses."""
+
+    def __init__(self, library=None):
+        from common.readers import deepmimic_smpl24
+        from common.skeletons import heading_aligned
+        self.lib = library or MotionLibrary()
+        self.keys, poses = [], []
+        for name, frames in self.lib.clips.items():
+            smpl = deepmimic_smpl24(frames[:-1])
+            poses.append(heading_aligned(smpl - smpl[:, :1]))
+            self.keys += [(name, k * frames[0, 0]) for k in range(len(frames) - 1)]
+        self.poses = np.concatenate(poses)                              # (F, 24, 3)
+
+    def for_case(self, traj, velocity, pose, rng, clip="humanoid3d_walk.txt"):
+        """h0 for a case: the clip frame nearest to `pose` (else a random frame of `clip`), at
+        traj[0], facing along `velocity` (else along the path), root velocity := `velocity`
+        (else the path's first step)."""
+        from common.skeletons import heading_aligned
+        if pose is not None:
+            d = np.linalg.norm(self.poses - heading_aligned(pose[None])[0], axis=-1).mean(-1)
+            name, t = self.keys[int(np.argmin(d))]
+        else:
+            name, t = clip, rng.uniform(0, self.lib.duration(clip))
+        step = traj[1] - traj[0]
+        fps = 2.5
+        v = np.asarray(velocity, float) if velocity is not None else step * fps
+        direction = v if np.linalg.norm(v) > 0.1 else step
+        yaw = float(np.arctan2(direction[1], direction[0])) if np.linalg.norm(direction) > 1e-3 else 0.0
+        return place(self.lib.state(name, t), traj[0], yaw, velocity=v)
+
+
+# ---------------------------------------------------------------- the environment
+@dataclasses.dataclass
+class RewardConfig:
+    w_traj: float = 0.6
+    w_style: float = 0.4
+    w_power: float = 2e-4
+    max_dist: float = 2.0          # training: terminate when the root is this far from the target
+
+
+class HumanoidEnv:
+    def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None):
+        import pybullet as pb
+        import pybullet_data
+        self.pb = pb
+        self.reward_cfg = reward or RewardConfig()
+        self.cid = pb.connect(pb.DIRECT)
+        kw = {"physicsClientId": self.cid}
+        pb.setAdditionalSearchPath(pybullet_data.getDataPath(), **kw)
+        z2y = pb.getQuaternionFromEuler([-math.pi / 2, 0, 0])
+        self.plane = pb.loadURDF("plane_implicit.urdf", [0, 0, 0], z2y, useMaximalCoordinates=True, **kw)
+        pb.setGravity(0, -9.8, 0, **kw)
+        pb.setPhysicsEngineParameter(numSolverIterations=10, numSubSteps=1, **kw)
+        pb.setTimeStep(1.0 / SIM_HZ, **kw)
+        pb.changeDynamics(self.plane, -1, lateralFriction=0.9, **kw)
+        flags = (pb.URDF_MAINTAIN_LINK_ORDER + pb.URDF_USE_SELF_COLLISION
+                 + pb.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS)
+        self.body = pb.loadURDF("humanoid/humanoid.urdf", [0, 0.9, 0], globalScaling=0.25,
+                                flags=flags, **kw)
+        pb.changeDynamics(self.body, -1, lateralFriction=0.9, linearDamping=0, angularDamping=0, **kw)
+        for j in range(pb.getNumJoints(self.body, **kw)):
+            pb.changeDynamics(self.body, j, lateralFriction=0.9, **kw)
+        for j in JOINT_IDS:   # no default motors: only the PD targets below move the joints
+            pb.setJointMotorControl2(self.body, j, pb.POSITION_CONTROL, targetPosition=0,
+                                     positionGain=0, targetVelocity=0, force=0, **kw)
+            pb.setJointMotorControlMultiDof(self.body, j, pb.POSITION_CONTROL,
+                                            targetPosition=[0, 0, 0, 1], targetVelocity=[0, 0, 0],
+                                            positionGain=0, velocityGain=1, force=[0, 0, 0], **kw)
+        self.forces = [[f] * 3 if d == 4 else [f] for f, d in zip(MAX_FORCE, DOFS)]
+        self.zero_vel = [[0.0] * 3 if d == 4 else [0.0] for d in DOFS]
+        self.library = library or MotionLibrary([style_clip])
+        self.cycle = self.library.duration(style_clip)
+        # style reference: the clip's joint rotations at 240 points of its cycle
+        ref = [self.library.state(style_clip, self.cycle * k / 240) for k in range(240)]
+        self.ref_quat = np.array([[r.joint_rot[k] for k in SPHERICAL] for r in ref])    # (240, 8, 4)
+        self.ref_angle = np.array([[r.joint_rot[k][0] for k in REVOLUTE] for r in ref])  # (240, 4)
+        self.trajectory = None
+
+    def close(self):
+        self.pb.disconnect(self.cid)
+
+    # ------------------------------------------------------------ reset / state
+    def reset(self, state, trajectory, fps=2.5):
+        """Start from `state` and follow `trajectory` (T, 2) world positions at `fps`, point 0 =
+        now. Returns the observation."""
+        pb, kw = self.pb, {"physicsClientId": self.cid}
+        pb.resetBasePositionAndOrientation(self.body, state.base_pos, state.base_orn, **kw)
+        pb.resetBaseVelocity(self.body, state.base_vel, state.base_ang_vel, **kw)
+        pb.resetJointStatesMultiDof(self.body, JOINT_IDS, [list(r) for r in state.joint_rot],
+                                    [list(v) for v in state.joint_vel], **kw)
+        self.trajectory = np.asarray(trajectory, float)
+        self.traj_fps = fps
+        self._times = np.arange(len(self.trajectory)) / fps
+        self.t = 0.0
+        self.phase0 = state.phase
+        return self.observe()
+
+    def root(self):
+        pos, orn = self.pb.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
+        return np.array(pos), np.array(orn)
+
+    def root_xy(self):
+        pos, _ = self.root()
+        return np.array([pos[0], -pos[2]])
+
+    def target(self, t):
+        """Target ground position(s) at time(s) t [s], holding the last point after the end."""
+        return np.stack([np.interp(t, self._times, self.trajectory[:, 0]),
+                         np.interp(t, self._times, self.trajectory[:, 1])], -1)
+
+    def phase(self):
+        return (self.phase0 + self.t / self.cycle) % 1.0
+
+    def deepmimic_state(self, pos=None, orn=None):
+        """DeepMimic's 197-number state of the simulated humanoid."""
+        pb, kw = self.pb, {"physicsClientId": self.cid}
+        if pos is None:
+            pos, orn = self.root()
+        h = heading_yup(orn)
+        c, s = math.cos(h), math.sin(h)
+        rot = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])   # rotation by -heading about y
+        links = pb.getLinkStates(self.body, list(range(15)), computeLinkVelocity=1,
+                                 computeForwardKinematics=1, **kw)
+        lpos = np.array([l[0] for l in links]); lorn = np.array([l[1] for l in links])
+        lvel = np.array([l[6] for l in links]); lang = np.array([l[7] for l in links])
+        origin = np.array([pos[0], 0.0, pos[2]])
+        root_rel = rot @ (pos - origin)
+        p = (lpos - origin) @ rot.T - root_rel
+        q = qmul(qyaw_yup(np.float64(-h)), lorn)                          # heading frame
+        q = q * np.where(q[:, 3:] < 0, -1.0, 1.0)
+        pq = np.concatenate([p, q[:, 3:], q[:, :3]], -1)                  # w x y z
+        vel = np.concatenate([lvel @ rot.T, lang @ rot.T], -1)
+        return np.concatenate([[self.phase(), root_rel[1]], pq.ravel(), vel.ravel()])
+
+    def task_obs(self, pos=None, orn=None):
+        """Targets 0, 0.4, ..., 4.8 s ahead relative to the root in the heading frame (26,)."""
+        if pos is None:
+            pos, orn = self.root()
+        yaw = heading_yup(orn)
+        rel = self.target(self.t + TASK_DT * np.arange(TASK_POINTS)) - np.array([pos[0], -pos[2]])
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], -1).ravel()
+
+    def observe(self):
+        pos, orn = self.root()
+        return np.concatenate([self.deepmimic_state(pos, orn), self.task_obs(pos, orn)]).astype(np.float32)
+
+    # ------------------------------------------------------------ step
+    def fallen(self):
+        pts = self.pb.getContactPoints(self.body, self.plane, physicsClientId=self.cid)
+        return any(p[3] not in FEET for p in pts)
+
+    def step(self, action, training=True):
+        """action (36,): DeepMimic's PD targets (axis-angle as angle + axis per spherical joint,
+        an angle per revolute one). Returns obs, reward, done, info."""
+        pb, kw = self.pb, {"physicsClientId": self.cid}
+        action = np.asarray(action, float)
+        sph = action[SPHERICAL_COLS]                                      # (8, 4) angle, axis
+        n = np.linalg.norm(sph[:, 1:], axis=-1, keepdims=True)
+        axis = np.where(n > 1e-9, sph[:, 1:] / np.maximum(n, 1e-12), [1.0, 0.0, 0.0])
+        quat = np.concatenate([axis * np.sin(sph[:, :1] / 2), np.cos(sph[:, :1] / 2)], -1)
+        targets = [None] * len(DOFS)
+        for k, q in zip(SPHERICAL, quat.tolist()):
+            targets[k] = q
+        for k, col in zip(REVOLUTE, REVOLUTE_COLS):
+            targets[k] = [float(action[col])]
+        for _ in range(SUBSTEPS):
+            pb.setJointMotorControlMultiDofArray(self.body, JOINT_IDS, pb.STABLE_PD_CONTROL,
+                                                 targetPositions=targets, targetVelocities=self.zero_vel,
+                                                 forces=self.forces, positionGains=KP,
+                                                 velocityGains=KD, **kw)
+            pb.stepSimulation(**kw)
+        self.t += 1.0 / CONTROL_HZ
+        pos, orn = self.root()
+        d = float(np.linalg.norm(np.array([pos[0], -pos[2]]) - self.target(self.t)))
+        fell = self.fallen()
+        reward, power = self._reward(d, targets)
+        done = fell or (training and d > self.reward_cfg.max_dist)
+        obs = np.concatenate([self.deepmimic_state(pos, orn), self.task_obs(pos, orn)]).astype(np.float32)
+        return obs, reward, done, {"dist": d, "fell": fell, "power": power}
+
+    def _reward(self, d, targets):
+        cfg = self.reward_cfg
+        states = self.pb.getJointStatesMultiDof(self.body, JOINT_IDS, physicsClientId=self.cid)
+        q = np.array([states[k][0] for k in SPHERICAL])                     # (8, 4)
+        w = np.array([states[k][1] for k in SPHERICAL])                     # (8, 3)
+        a = np.array([states[k][0][0] for k in REVOLUTE])                   # (4,)
+        wa = np.array([states[k][1][0] for k in REVOLUTE])
+        i = int(self.phase() * 240) % 240
+        err = (STYLE_W[SPHERICAL] * qangle(qmul(qconj(q), self.ref_quat[i])) ** 2).sum() \
+            + (STYLE_W[REVOLUTE] * (a - self.ref_angle[i]) ** 2).sum()
+        tq = np.array([targets[k] for k in SPHERICAL]); ta = np.array([targets[k][0] for k in REVOLUTE])
+        kp, kd, mf = _GAINS
+        tau = np.clip(kp[SPHERICAL, None] * qlog(qmul(qconj(q), tq)) - kd[SPHERICAL, None] * w,
+                      -mf[SPHERICAL, None], mf[SPHERICAL, None])
+        tau_a = np.clip(kp[REVOLUTE] * (ta - a) - kd[REVOLUTE] * wa, -mf[REVOLUTE], mf[REVOLUTE])
+        power = float(np.abs(tau * w).sum() + np.abs(tau_a * wa).sum())
+        r = cfg.w_traj * math.exp(-2 * d * d) + cfg.w_style * math.exp(-2 * err) - cfg.w_power * power
+        return r, power

@@ -1,0 +1,90 @@
+"""The locomotion policy: DeepMimic's actor (197 -> 1024 -> 512 -> 36) with 26 task inputs added,
+and a critic. Shared by train_locomotion.py (training) and evaluate.py (frozen rollouts).
+
+    a = a_mean + a_std * (W3 relu(W2 relu(W1 [norm(s), norm(task)])) + eps),  eps ~ N(0, noise^2)
+
+The state normaliser and the action normaliser are DeepMimic's (fixed); the task normaliser is a
+running mean/std. With the warm start, W1's task columns start at zero, so the initial policy is the
+pretrained walk whatever the task input.
+"""
+import torch
+from torch import nn
+
+from common.humanoid import STATE_SIZE, TASK_SIZE
+from common.io import DataError, load_torch
+
+ACTION_SIZE = 36
+
+
+class RunningNorm(nn.Module):
+    def __init__(self, size, clip=10.0):
+        super().__init__()
+        self.register_buffer("mean", torch.zeros(size))
+        self.register_buffer("var", torch.ones(size))
+        self.register_buffer("count", torch.tensor(1e-4))
+        self.clip = clip
+
+    @torch.no_grad()
+    def update(self, x):
+        n = x.shape[0]
+        mean, var = x.mean(0), x.var(0, unbiased=False)
+        tot = self.count + n
+        delta = mean - self.mean
+        self.var.copy_((self.var * self.count + var * n + delta ** 2 * self.count * n / tot) / tot)
+        self.mean += delta * n / tot
+        self.count.fill_(tot)
+
+    def forward(self, x):
+        return torch.clamp((x - self.mean) / torch.sqrt(self.var + 1e-8), -self.clip, self.clip)
+
+
+class LocomotionPolicy(nn.Module):
+    def __init__(self, hidden=(1024, 512), critic_hidden=(512, 256)):
+        super().__init__()
+        self.register_buffer("s_mean", torch.zeros(STATE_SIZE))
+        self.register_buffer("s_std", torch.ones(STATE_SIZE))
+        self.register_buffer("a_mean", torch.zeros(ACTION_SIZE))
+        self.register_buffer("a_std", torch.ones(ACTION_SIZE))
+        self.register_buffer("noise", torch.tensor(0.05))       # exploration std, normalised units
+        self.task_norm = RunningNorm(TASK_SIZE)
+        self.critic_norm = RunningNorm(STATE_SIZE + TASK_SIZE)
+        sizes = [STATE_SIZE + TASK_SIZE, *hidden]
+        self.actor = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(sizes, sizes[1:])], []),
+                                   nn.Linear(sizes[-1], ACTION_SIZE))
+        csizes = [STATE_SIZE + TASK_SIZE, *critic_hidden]
+        self.critic = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(csizes, csizes[1:])], []),
+                                    nn.Linear(csizes[-1], 1))
+
+    def features(self, obs):                        # (B, 223) -> (B, 223) normalised
+        s, task = obs[:, :STATE_SIZE], obs[:, STATE_SIZE:]
+        return torch.cat([(s - self.s_mean) / self.s_std, self.task_norm(task)], -1)
+
+    def mean_norm_action(self, obs):                # normalised action mean (B, 36)
+        return self.actor(self.features(obs))
+
+    def value(self, obs):                           # (B,)
+        return self.critic(self.critic_norm(obs))[:, 0]
+
+    def act(self, obs, deterministic=False, generator=None):
+        """obs (B, 223) -> action (B, 36) in joint targets, normalised sample (B, 36), log-prob (B,)."""
+        mu = self.mean_norm_action(obs)
+        z = mu if deterministic else mu + self.noise * torch.randn(mu.shape, generator=generator)
+        return z * self.a_std + self.a_mean, z, self.log_prob(mu, z)
+
+    def log_prob(self, mu, z):
+        var = self.noise ** 2
+        return (-0.5 * (z - mu) ** 2 / var - torch.log(self.noise) - 0.9189385332046727).sum(-1)
+
+
+def load_policy(path):
+    """A frozen policy from a train_locomotion.py checkpoint."""
+    ck = load_torch(path)
+    if not isinstance(ck, dict) or ck.get("kind") != "locomotion_policy":
+        raise DataError(f"{path}: not a locomotion policy checkpoint (made by train_locomotion.py)")
+    policy = LocomotionPolicy()
+    try:
+        policy.load_state_dict(ck["policy"])
+    except (RuntimeError, KeyError) as e:
+        raise DataError(f"{path}: policy weights do not fit ({e})") from None
+    policy.eval().requires_grad_(False)
+    return policy, ck

@@ -1,0 +1,1 @@
+# defaults live in train_locomotion.py Config; override here

@@ -1,0 +1,274 @@
+"""Evaluation. Subcommands (each with its own Config; `python evaluate.py SUB --help`):
+
+  cases       build a case file: 4.8 s futures from ETH/UCY (or any tracks) windows, or from the
+              trajectory generator (speed / turn ranges, x `scale` for impossible paths)
+  locomotion  roll the frozen humanoid policy out on every case of a case file
+
+Case file (npz): `trajectory` (N, 13, 2) future root positions at 2.5 fps over 4.8 s, point 0 =
+the current position, metres, any world yaw; optional `velocity` (N, 2) root velocity at t = 0
+[m/s]; optional `pose` (N, 24, 3) SMPL-24 joints relative to the pelvis, z up.
+
+Locomotion rollout of a case: the initial state h0 is a mocap frame of the shipped clips, matched
+to `pose` when given (nearest clip pose after heading alignment) and otherwise a walk-clip frame,
+placed at trajectory[0], facing along `velocity` (or along the path), with its root velocity set
+to `velocity` (or to the path's first step). The policy acts deterministically for 4.8 s; a body
+part other than the feet touching the ground is a fall and ends the rollout. Per case:
+    fell, time_to_fall (4.8 when it did not fall), mean_error, final_error  (root-to-target, m;
+    over the steps before a fall), success = not fell and mean_error <= 0.3, and
+    plausibility = (1 / S) sum_{s=1..S} exp(-2 d_s^2), with d_s := inf after a fall,
+the bounded measured score in [0, 1] the LocoVal learns (S = 144 control steps).
+"""
+import dataclasses
+import json
+import multiprocessing as mp
+import os
+import sys
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from common.config import load_config, save_config
+from common.io import DataError, atomic_save_npz, atomic_write_text, read_npz, seed_everything
+from common.humanoid import InitialStates
+from common.trajectories import FPS, POINTS, GeneratorConfig, generate, heading_change, mean_speed
+
+HORIZON = (POINTS - 1) / FPS            # 4.8 s
+
+
+# ---------------------------------------------------------------- case files
+def check_cases(data, path):
+    t = data.get("trajectory")
+    if t is None:
+        raise DataError(f"{path}: missing key 'trajectory'; found {sorted(data)}")
+    if t.ndim != 3 or t.shape[1:] != (POINTS, 2) or len(t) == 0:
+        raise DataError(f"{path}: 'trajectory' has shape {t.shape}, expected (N, {POINTS}, 2)")
+    shapes = {"velocity": (len(t), 2), "pose": (len(t), 24, 3)}
+    for k, shape in shapes.items():
+        if k in data and data[k].shape != shape:
+            raise DataError(f"{path}: '{k}' has shape {data[k].shape}, expected {shape}")
+    for k in ("trajectory", *shapes):
+        if k in data and not np.isfinite(data[k]).all():
+            raise DataError(f"{path}: '{k}' holds NaN or inf")
+    return data
+
+
+@dataclasses.dataclass
+class CasesConfig:
+    source: str = "generator"        # generator | eth_ucy | tracks
+    data: str = ""                   # eth_ucy root folder, or a tracks/poses .npz
+    scenes: tuple = ("hotel", "univ", "zara1", "zara2")
+    split: str = "test"
+    max_per_scene: int = 500         # random subset of each scene's windows (0 = all)
+    n: int = 200                     # generator cases
+    speed_min: float = 0.3           # generator: accepted mean speed range [m/s]
+    speed_max: float = 2.0
+    max_turn_deg: float = 90.0       # generator: accepted heading change over 4.8 s
+    scale: float = 1.0               # multiply every displacement (4 = four times faster)
+    out: str = "out/cases.npz"
+    seed: int = 0
+
+
+def build_cases(cfg):
+    rng = np.random.default_rng(cfg.seed)
+    if cfg.source == "generator":
+        gen = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=0.0)
+        trajs = []
+        while len(trajs) < cfg.n:
+            t = generate(rng, gen)
+            if (cfg.speed_min <= mean_speed(t) <= cfg.speed_max
+                    and np.rad2deg(heading_change(t)) <= cfg.max_turn_deg):
+                trajs.append(t)
+        traj = np.array(trajs)
+        vel = (traj[:, 1] - traj[:, 0]) * FPS
+        out = {"trajectory": traj, "velocity": vel}
+    elif cfg.source in ("eth_ucy", "tracks"):
+        from common.readers import read_eth_ucy
+        from common.schema import load
+        from common.windows import build_windows
+        parts = []
+        if cfg.source == "eth_ucy":
+            for scene in cfg.scenes:
+                folder = os.path.join(cfg.data, scene, cfg.split)
+                w = build_windows(read_eth_ucy(folder, cfg.split), 8, 12, FPS, path=folder)
+                keep = np.arange(len(w["obs"]))
+                if cfg.max_per_scene and len(keep) > cfg.max_per_scene:
+                    keep = np.sort(rng.choice(keep, cfg.max_per_scene, replace=False))
+                parts.append({k: w[k][keep] for k in ("obs", "pred", "scene")})
+        else:
+            data = load(cfg.data, "poses") if "pose" in read_npz(cfg.data) else load(cfg.data, "tracks")
+            w = build_windows(data, 9, 12, FPS, split=cfg.split, path=cfg.data)
+            parts.append({k: w[k] for k in ("obs", "pred", "scene", "obs_pose", "obs_pose_valid") if k in w})
+        cat = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+        traj = np.concatenate([cat["obs"][:, -1:], cat["pred"]], 1).astype(np.float64)
+        out = {"trajectory": traj, "velocity": (cat["obs"][:, -1] - cat["obs"][:, -2]) * FPS,
+               "scene": cat["scene"]}
+        if "obs_pose" in cat and cat["obs_pose_valid"][:, -1].all():
+            out["pose"] = cat["obs_pose"][:, -1]
+    else:
+        raise DataError(f"unknown case source '{cfg.source}' (generator, eth_ucy, tracks)")
+    out["trajectory"] = out["trajectory"][:, :1] + cfg.scale * (out["trajectory"] - out["trajectory"][:, :1])
+    out["velocity"] = cfg.scale * out["velocity"]
+    return check_cases(out, cfg.out)
+
+
+# ---------------------------------------------------------------- locomotion rollouts
+@dataclasses.dataclass
+class LocomotionConfig:
+    checkpoint: str = "checkpoints/locomotion.pt"
+    cases: str = "out/cases.npz"
+    out: str = "out/locomotion_eval.npz"
+    workers: int = 0                 # 0 = one per core
+    film: int = 0                    # render this case to <out>.film.png (-1 = none)
+    seed: int = 0
+
+
+def rollout(env, policy, state, traj, record=None):
+    """One deterministic 4.8 s rollout -> metrics dict (and root path / frames when recording)."""
+    from common.humanoid import CONTROL_HZ
+    steps = int(round(HORIZON * CONTROL_HZ))
+    obs = env.reset(state, traj, FPS)
+    dists, fell = [], False
+    for k in range(steps):
+        with torch.no_grad():
+            a, _, _ = policy.act(torch.from_numpy(obs)[None], deterministic=True)
+        obs, _, _, info = env.step(a[0].numpy().astype(np.float64), training=False)
+        dists.append(info["dist"])
+        if record is not None:
+            record(env, k)
+        if info["fell"]:
+            fell = True
+            break
+    d = np.array(dists)
+    return {"fell": fell, "time_to_fall": len(d) / CONTROL_HZ if fell else HORIZON,
+            "mean_error": float(d.mean()), "final_error": float(d[-1]),
+            "plausibility": float(np.exp(-2 * d ** 2).sum() / steps)}
+
+
+_worker = {}
+
+
+def _init_worker(checkpoint):
+    from common.humanoid import HumanoidEnv
+    from common.policy import load_policy
+    torch.set_num_threads(1)
+    _worker["policy"], _ = load_policy(checkpoint)
+    _worker["states"] = InitialStates()
+    _worker["env"] = HumanoidEnv(library=_worker["states"].lib)
+
+
+def _run_chunk(args):
+    idx, traj, vel, pose, seed = args
+    out = []
+    for k, i in enumerate(idx):
+        rng = np.random.default_rng([seed, int(i)])
+        state = _worker["states"].for_case(traj[k], None if vel is None else vel[k],
+                                           None if pose is None else pose[k], rng)
+        out.append((int(i), rollout(_worker["env"], _worker["policy"], state, traj[k])))
+    return out
+
+
+def evaluate_locomotion(cfg):
+    from common.policy import load_policy
+    load_policy(cfg.checkpoint)                       # fail early, with a clear message
+    cases = check_cases(read_npz(cfg.cases), cfg.cases)
+    traj, vel, pose = cases["trajectory"], cases.get("velocity"), cases.get("pose")
+    n = len(traj)
+    chunks = [np.arange(a, min(a + 8, n)) for a in range(0, n, 8)]
+    jobs = [(c, traj[c], None if vel is None else vel[c], None if pose is None else pose[c], cfg.seed)
+            for c in chunks]
+    results = [None] * n
+    workers = min(cfg.workers or os.cpu_count(), len(chunks))
+    with mp.get_context("fork").Pool(workers, _init_worker, (cfg.checkpoint,)) as pool:
+        for chunk in tqdm(pool.imap_unordered(_run_chunk, jobs), total=len(jobs), desc="rollouts"):
+            for i, r in chunk:
+                results[i] = r
+    out = {k: np.array([r[k] for r in results]) for k in results[0]}
+    out["success"] = ~out["fell"] & (out["mean_error"] <= 0.3)
+    return out
+
+
+def film(cfg, path, frames=6):
+    """Render case `cfg.film` with PyBullet's TinyRenderer to a PNG filmstrip."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from common.humanoid import HumanoidEnv
+    from common.policy import load_policy
+    policy, _ = load_policy(cfg.checkpoint)
+    cases = check_cases(read_npz(cfg.cases), cfg.cases)
+    i = cfg.film
+    states = InitialStates()
+    env = HumanoidEnv(library=states.lib)
+    state = states.for_case(cases["trajectory"][i], cases["velocity"][i] if "velocity" in cases else None,
+                            cases["pose"][i] if "pose" in cases else None, np.random.default_rng([cfg.seed, i]))
+    shots, path_xy = [], []
+    at = set(np.linspace(0, 143, frames).astype(int))
+
+    def record(e, k):
+        path_xy.append(e.root_xy())
+        if k in at:
+            pos, _ = e.root()
+            view = e.pb.computeViewMatrixFromYawPitchRoll(pos, 3.0, 90, -15, 0, 1, physicsClientId=e.cid)
+            proj = e.pb.computeProjectionMatrixFOV(50, 1.0, 0.1, 20, physicsClientId=e.cid)
+            img = e.pb.getCameraImage(240, 240, view, proj, renderer=e.pb.ER_TINY_RENDERER,
+                                      physicsClientId=e.cid)[2]
+            shots.append((k, np.reshape(img, (240, 240, 4))[..., :3]))
+    r = rollout(env, policy, state, cases["trajectory"][i], record)
+    env.close()
+    fig, axes = plt.subplots(1, len(shots) + 1, figsize=(2.6 * (len(shots) + 1), 3))
+    for ax, (k, img) in zip(axes, shots):
+        ax.imshow(img); ax.set_title(f"t = {(k + 1) / 30:.1f} s", fontsize=9); ax.axis("off")
+    ax = axes[-1]
+    ax.plot(*cases["trajectory"][i].T, "o-", c="tab:blue", ms=3, label="target")
+    ax.plot(*np.array(path_xy).T, c="tab:red", label="humanoid root")
+    ax.set_aspect("equal"); ax.legend(fontsize=7); ax.set_title("top view [m]", fontsize=9)
+    fig.suptitle(f"case {i}: fell={r['fell']}, mean error {r['mean_error']:.2f} m, "
+                 f"plausibility {r['plausibility']:.2f}", fontsize=10)
+    fig.tight_layout()
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=100); plt.close(fig); os.replace(tmp, path)
+
+
+def summary(out):
+    return {"cases": int(len(out["fell"])), "success_rate": float(out["success"].mean()),
+            "no_fall_rate": float(1 - out["fell"].mean()), "mean_error_m": float(out["mean_error"].mean()),
+            "mean_plausibility": float(out["plausibility"].mean())}
+
+
+# ---------------------------------------------------------------- main
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    subs = {"cases": CasesConfig, "locomotion": LocomotionConfig}
+    if not argv or argv[0] not in subs:
+        raise SystemExit(f"usage: python evaluate.py {{{','.join(subs)}}} [--key value ...]\n\n{__doc__}")
+    sub, rest = argv[0], argv[1:]
+    cfg = load_config(subs[sub], rest, f"evaluate.py {sub}", f"configs/evaluate_{sub}.yaml")
+    seed_everything(cfg.seed)
+    if sub == "cases":
+        out = build_cases(cfg)
+        atomic_save_npz(cfg.out, **out)
+        save_config(cfg, cfg.out)
+        t = out["trajectory"]
+        speeds = np.array([mean_speed(x) for x in t])
+        print(f"evaluate cases: {len(t)} cases ({cfg.source}) -> {cfg.out}; mean speed "
+              f"{speeds.mean():.2f} m/s (5-95 %: {np.percentile(speeds, 5):.2f}-{np.percentile(speeds, 95):.2f})")
+        return out
+    out = evaluate_locomotion(cfg)
+    atomic_save_npz(cfg.out, **out)
+    s = {"checkpoint": cfg.checkpoint, "case_file": cfg.cases, **summary(out)}
+    atomic_write_text(cfg.out + ".summary.json", json.dumps(s, indent=1))
+    save_config(cfg, cfg.out)
+    if cfg.film >= 0:
+        film(cfg, cfg.out + ".film.png")
+    print(f"evaluate locomotion: {s['cases']} cases of {cfg.cases}: success {100 * s['success_rate']:.1f} %, "
+          f"no fall {100 * s['no_fall_rate']:.1f} %, mean error {s['mean_error_m']:.2f} m, "
+          f"mean plausibility {s['mean_plausibility']:.2f} -> {cfg.out}")
+    return s
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except DataError as e:
+        raise SystemExit(f"evaluate: error: {e}")

@@ -1,0 +1,190 @@
+"""The humanoid environment, the shipped checkpoint reader, PPO and the locomotion evaluation."""
+import dataclasses
+import os
+
+import numpy as np
+import pytest
+import torch
+
+import evaluate
+import train_locomotion
+from common.humanoid import (STATE_SIZE, TASK_SIZE, HumanoidEnv, InitialStates, MotionLibrary,
+                             place)
+from common.io import DataError, atomic_save_npz
+from common.policy import LocomotionPolicy, load_policy
+
+
+@pytest.fixture(scope="module")
+def lib():
+    return MotionLibrary()
+
+
+@pytest.fixture(scope="module")
+def env(lib):
+    e = HumanoidEnv(library=lib)
+    yield e
+    e.close()
+
+
+@pytest.fixture(scope="module")
+def pretrained():
+    p = LocomotionPolicy()
+    train_locomotion.warm_start(p, train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    return p.eval()
+
+
+def test_checkpoint_reader_on_shipped_file():
+    t = train_locomotion.read_tf_bundle(train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    assert t["agent/main/actor/0/dense/kernel"].shape == (197, 1024)
+    assert t["agent/main/actor/dense/kernel"].shape == (512, 36)
+    assert t["agent/resource/s_norm/mean"].shape == (197,)
+    assert np.allclose(t["agent/resource/a_norm/std"][:2], [4.8, 1.0], atol=1e-3)
+    with pytest.raises(DataError, match="not a readable TensorFlow checkpoint"):
+        train_locomotion.read_tf_bundle("/nonexistent/policy.ckpt")
+
+
+def test_warm_start_ignores_task_inputs_at_first(pretrained):
+    obs = torch.randn(5, STATE_SIZE + TASK_SIZE)
+    other = obs.clone(); other[:, STATE_SIZE:] = torch.randn(5, TASK_SIZE) * 10
+    with torch.no_grad():
+        assert torch.allclose(pretrained.mean_norm_action(obs), pretrained.mean_norm_action(other))
+
+
+def test_clip_states_fit_the_shipped_normaliser(env, lib, pretrained):
+    rng = np.random.default_rng(0)
+    z = []
+    for _ in range(40):
+        st = place(lib.state("humanoid3d_walk.txt", rng.uniform(0, 1.2)), [0, 0], rng.uniform(-3, 3))
+        env.reset(st, np.zeros((13, 2)))
+        z.append(((torch.from_numpy(env.deepmimic_state()).float() - pretrained.s_mean) / pretrained.s_std).numpy())
+    z = np.array(z)
+    assert np.abs(z.mean(0)).mean() < 1.0 and z.std(0).mean() < 1.5      # measured: 0.36, 0.38
+
+
+def test_observation_is_invariant_to_world_yaw_and_position(env, lib):
+    base = lib.state("humanoid3d_walk.txt", 0.4)
+    traj = np.cumsum(np.full((13, 2), [0.4, 0.1]), 0) - [0.4, 0.1]
+    obs = []
+    for yaw, xy in ((0.3, (0.0, 0.0)), (2.5, (5.0, -3.0))):
+        c, s = np.cos(yaw - 0.3), np.sin(yaw - 0.3)
+        tr = traj @ np.array([[c, s], [-s, c]]) + xy
+        st = place(base, xy, yaw)
+        obs.append(env.reset(st, tr))
+    assert np.allclose(obs[0], obs[1], atol=1e-4)
+
+
+def test_fall_detection(env, lib):
+    st = place(lib.state("humanoid3d_walk.txt", 0.2), [0, 0], 0.0)
+    env.reset(st, np.zeros((13, 2)))
+    assert not env.fallen()
+    lying = dataclasses.replace(st, base_pos=np.array([0.0, 0.12, 0.0]),
+                                base_orn=np.array([0.0, 0.0, np.sin(np.pi / 4), np.cos(np.pi / 4)]))
+    env.reset(lying, np.zeros((13, 2)))
+    _, _, done, info = env.step(np.asarray(LocomotionPolicy().a_mean))
+    assert info["fell"] and done
+
+
+def test_pretrained_walk_replays(env, lib, pretrained):
+    rng = np.random.default_rng(3)
+    up = 0
+    for _ in range(4):
+        yaw = rng.uniform(-3, 3)
+        obs = env.reset(place(lib.state("humanoid3d_walk.txt", rng.uniform(0, 1.2)), [0, 0], yaw),
+                        np.outer(np.arange(13) * 0.4, [np.cos(yaw), np.sin(yaw)]))
+        for _ in range(60):
+            with torch.no_grad():
+                a, _, _ = pretrained.act(torch.from_numpy(obs)[None], deterministic=True)
+            obs, _, _, info = env.step(a[0].numpy().astype(np.float64), training=False)
+            if info["fell"]:
+                break
+        up += not info["fell"]
+        assert np.linalg.norm(env.root_xy()) > 1.0 or info["fell"]      # it walked somewhere
+    assert up >= 3
+
+
+def test_rollouts_are_deterministic(env, lib, pretrained):
+    paths = []
+    for _ in range(2):
+        obs = env.reset(place(lib.state("humanoid3d_walk.txt", 0.5), [0, 0], 1.0), np.zeros((13, 2)))
+        gen = torch.Generator().manual_seed(7)
+        for _ in range(20):
+            with torch.no_grad():
+                a, _, _ = pretrained.act(torch.from_numpy(obs)[None], generator=gen)
+            obs, _, _, _ = env.step(a[0].numpy().astype(np.float64))
+        paths.append(obs)
+    assert np.array_equal(paths[0], paths[1])
+
+
+def test_tiny_ppo_run_changes_parameters_and_resumes(tmp_path):
+    out = str(tmp_path / "loco.pt")
+    args = ["--out", out, "--workers", "1", "--steps-per-worker", "48", "--minibatch", "24",
+            "--epochs", "1", "--critic-warmup", "0", "--actor-lr", "1e-3"]
+    before = LocomotionPolicy()
+    train_locomotion.warm_start(before, train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    train_locomotion.main(args + ["--iterations", "2"])
+    p, ck = load_policy(out)
+    assert ck["iteration"] == 2 and ck["samples"] == 96
+    changed = [not torch.equal(a, b) for a, b in zip(before.actor.parameters(), p.actor.parameters())]
+    assert any(changed)
+    train_locomotion.main(args + ["--iterations", "3", "--resume", "true"])
+    _, ck = load_policy(out)
+    assert ck["iteration"] == 3
+    assert len(open(out + ".csv").read().strip().splitlines()) == 1 + 3
+    assert "actor_opt" not in torch.load(out, weights_only=False)          # slim; optimisers in .resume.pt
+
+
+def test_evaluate_locomotion_contract(tmp_path):
+    cases = tmp_path / "cases.npz"
+    evaluate.main(["cases", "--n", "2", "--out", str(cases)])
+    ck = tmp_path / "p.pt"
+    p = LocomotionPolicy()
+    train_locomotion.warm_start(p, train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    torch.save({"kind": "locomotion_policy", "policy": p.state_dict()}, ck)
+    out = tmp_path / "eval.npz"
+    evaluate.main(["locomotion", "--checkpoint", str(ck), "--cases", str(cases), "--out", str(out),
+                   "--workers", "1", "--film", "0"])
+    r = np.load(out)
+    for k in ("fell", "time_to_fall", "mean_error", "final_error", "plausibility", "success"):
+        assert r[k].shape == (2,)
+    assert ((r["plausibility"] >= 0) & (r["plausibility"] <= 1)).all()
+    assert os.path.getsize(str(out) + ".film.png") > 10000
+
+
+@pytest.mark.parametrize("case,msg", [("shape", "expected \\(N, 13, 2\\)"), ("nan", "NaN"),
+                                      ("missing", "missing key 'trajectory'")])
+def test_bad_case_files(tmp_path, case, msg):
+    t = np.zeros((3, 13, 2))
+    data = {"shape": {"trajectory": np.zeros((3, 12, 2))}, "nan": {"trajectory": t.copy()},
+            "missing": {"velocity": np.zeros((3, 2))}}[case]
+    if case == "nan":
+        data["trajectory"][1, 4, 0] = np.nan
+    f = tmp_path / "c.npz"
+    atomic_save_npz(f, **data)
+    with pytest.raises(DataError, match=msg):
+        evaluate.check_cases(dict(np.load(f)), str(f))
+
+
+def test_bad_checkpoint(tmp_path):
+    bad = tmp_path / "x.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(DataError, match="not a readable checkpoint"):
+        load_policy(str(bad))
+    torch.save({"kind": "locoval"}, bad)
+    with pytest.raises(DataError, match="not a locomotion policy"):
+        load_policy(str(bad))
+
+
+def test_episodes_from_real_paths_and_converted_poses(tmp_path, chdir_repo):
+    import convert_poses
+    poses = str(tmp_path / "poses.npz")
+    convert_poses.main(["--input", "demo/demo_tracks.npz", "--out", poses, "--fit-iters", "20"])
+    cfg = train_locomotion.Config(real_paths="demo/demo_tracks.npz", init_poses=poses,
+                                  p_real_paths=1.0, p_init_poses=1.0)
+    paths, pose = train_locomotion.load_sources(cfg)
+    assert paths.shape[1:] == (13, 2) and np.allclose(paths[:, 0], 0) and pose.shape[1:] == (24, 3)
+    from common.trajectories import GeneratorConfig
+    rng = np.random.default_rng(0)
+    states = InitialStates()
+    state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), paths, pose)
+    lengths = np.linalg.norm(np.diff(traj, axis=0), axis=-1)
+    assert any(np.allclose(lengths, np.linalg.norm(np.diff(p, axis=0), axis=-1)) for p in paths)

@@ -1,0 +1,400 @@
+"""Stage 1a (seed A.2, after PACER): train the humanoid to follow root trajectories with PPO.
+
+Reads   the DeepMimic walk policy shipped in pybullet_data (TensorFlow bundle, read in pure
+        Python) for the warm start; the shipped mocap clips for initial states and style.
+Writes  <out> (checkpoints/locomotion.pt)   the policy + config (what evaluate.py loads), atomically,
+                                            each iteration
+        <out>.resume.pt                     the same + optimiser states, for --resume
+        <out>.csv                           one row per iteration: samples/s, episode length,
+                                            returns, tracking error, falls
+        <out>.config.yaml
+
+Environment (common/humanoid.py): the PyBullet DeepMimic humanoid, 240 Hz simulation, 30 Hz
+control, stable PD; an episode starts from a mocap state h0 (any phase of walk, run, turns) placed
+at the origin with a random heading, and follows a generated trajectory tau_f (common/
+trajectories.py) whose start direction is the humanoid's heading +- `heading_noise_deg`, for
+`horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power.
+
+PPO: clipped objective (eps = clip), GAE(gamma, lambda), advantages normalised, observations
+normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
+exploration of fixed std `noise` in DeepMimic's normalised action units, annealed from
+noise_start to noise_end; Adam; one environment worker process per core. The critic trains alone
+for `critic_warmup` iterations so that the warm-started actor is not pushed by a random critic.
+Resume with --resume true: rollouts are seeded by (seed, iteration, worker), so a resumed run
+repeats the run it continues.
+"""
+import csv
+import dataclasses
+import multiprocessing as mp
+import os
+import struct
+import time
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from common.config import load_config, save_config
+from common.humanoid import CLIPS, HumanoidEnv, InitialStates, RewardConfig, heading_yup, place
+from common.io import DataError, atomic_torch_save, load_torch, seed_everything
+from common.policy import LocomotionPolicy
+from common.trajectories import GeneratorConfig, generate
+
+
+@dataclasses.dataclass
+class Config:
+    out: str = "checkpoints/locomotion.pt"
+    seed: int = 0
+    iterations: int = 300
+    workers: int = 0                 # 0 = one per core
+    steps_per_worker: int = 1024     # samples per worker per iteration
+    horizon: float = 4.8             # episode length [s]
+    gamma: float = 0.99
+    lam: float = 0.95
+    clip: float = 0.2
+    epochs: int = 4
+    minibatch: int = 512
+    actor_lr: float = 2e-5           # seed
+    critic_lr: float = 1e-3
+    noise_start: float = 0.01        # exploration std in normalised action units (0.03 already
+                                     # makes the shipped walk fall within ~1.5 s)
+    noise_end: float = 0.005
+    noise_anneal_iters: int = 200
+    critic_warmup: int = 3
+    warm_start: bool = True          # False: train from scratch
+    pretrained: str = "data/policies/humanoid3d/humanoid3d_walk.ckpt"   # in pybullet_data
+    heading_noise_deg: float = 30.0
+    init_clips: tuple = tuple(CLIPS)  # clips h0 is drawn from (all phases)
+    init_poses: str = ""             # poses .npz (convert_poses.py output): h0 also from these
+    p_init_poses: float = 0.5        # ... with this probability (nearest clip frame to the pose)
+    real_paths: str = ""             # tracks/poses .npz or ETH/UCY folder: train-split futures
+    p_real_paths: float = 0.3        # ... used instead of a generated path with this probability
+    w_traj: float = 0.6
+    w_style: float = 0.4
+    w_power: float = 2e-4
+    max_dist: float = 2.0
+    speed_min: float = 0.0
+    speed_max: float = 3.0
+    p_stop: float = 0.1
+    p_sharp: float = 0.15
+    resume: bool = False
+
+
+# ---------------------------------------------------------------- TensorFlow bundle reader
+def _varint(b, i):
+    r = s = 0
+    while True:
+        c = b[i]; i += 1
+        r |= (c & 0x7F) << s; s += 7
+        if c < 0x80:
+            return r, i
+
+
+def _block(b):
+    """Entries of a LevelDB-table block: (key, value) with prefix-compressed keys."""
+    n = struct.unpack_from("<I", b, len(b) - 4)[0]
+    end, i, key, out = len(b) - 4 - 4 * n, 0, b"", []
+    while i < end:
+        shared, i = _varint(b, i); own, i = _varint(b, i); size, i = _varint(b, i)
+        key = key[:shared] + b[i:i + own]; i += own
+        out.append((key, b[i:i + size])); i += size
+    return out
+
+
+def _proto(b):
+    """Protobuf wire format -> {field: [values]} (varints and length-delimited bytes)."""
+    i, f = 0, {}
+    while i < len(b):
+        tag, i = _varint(b, i)
+        kind = tag & 7
+        if kind == 0:
+            v, i = _varint(b, i)
+        elif kind == 2:
+            n, i = _varint(b, i); v = b[i:i + n]; i += n
+        elif kind == 5:
+            v = b[i:i + 4]; i += 4
+        elif kind == 1:
+            v = b[i:i + 8]; i += 8
+        else:
+            raise ValueError(f"unsupported protobuf wire type {kind}")
+        f.setdefault(tag >> 3, []).append(v)
+    return f
+
+
+def read_tf_bundle(prefix):
+    """float32 tensors of a TensorFlow checkpoint (prefix.index + prefix.data-00000-of-00001):
+    the index is a table of BundleEntryProto (dtype 1, shape 2, offset 4, size 5) by name."""
+    try:
+        with open(prefix + ".index", "rb") as f:
+            index = f.read()
+        with open(prefix + ".data-00000-of-00001", "rb") as f:
+            data = f.read()
+        i = 0
+        for _ in range(2):                               # footer: metaindex handle, index handle
+            _, i = _varint(index[-48:], i)
+        off, i = _varint(index[-48:], i)
+        size, _ = _varint(index[-48:], i)
+        tensors = {}
+        for _, handle in _block(index[off:off + size]):
+            boff, j = _varint(handle, 0)
+            bsize, _ = _varint(handle, j)
+            if index[boff + bsize] != 0:
+                raise ValueError("compressed index blocks are not supported")
+            for key, val in _block(index[boff:boff + bsize]):
+                e = _proto(val)
+                if not key or e.get(1, [0])[0] != 1:     # header entry, non-float tensors
+                    continue
+                shape = [_proto(d).get(1, [0])[0] for d in _proto(e[2][0]).get(2, [])] if 2 in e else []
+                o, n = e.get(4, [0])[0], e.get(5, [0])[0]
+                tensors[key.decode()] = np.frombuffer(data[o:o + n], "<f4").reshape(shape).copy()
+        return tensors
+    except (OSError, ValueError, IndexError, struct.error) as e:
+        raise DataError(f"{prefix}: not a readable TensorFlow checkpoint ({e})") from None
+
+
+def warm_start(policy, prefix):
+    """Copy DeepMimic's actor and normalisers into the policy; new task inputs start at zero."""
+    t = read_tf_bundle(prefix)
+    g = lambda k: torch.from_numpy(t["agent/" + k])
+    with torch.no_grad():
+        policy.s_mean.copy_(g("resource/s_norm/mean")); policy.s_std.copy_(g("resource/s_norm/std"))
+        policy.a_mean.copy_(g("resource/a_norm/mean")); policy.a_std.copy_(g("resource/a_norm/std"))
+        layers = [m for m in policy.actor if isinstance(m, torch.nn.Linear)]
+        w0 = g("main/actor/0/dense/kernel").T                     # (1024, 197)
+        layers[0].weight.zero_(); layers[0].weight[:, :w0.shape[1]] = w0
+        layers[0].bias.copy_(g("main/actor/0/dense/bias"))
+        for layer, name in ((layers[1], "main/actor/1/dense"), (layers[2], "main/actor/dense")):
+            layer.weight.copy_(g(name + "/kernel").T); layer.bias.copy_(g(name + "/bias"))
+
+
+def pretrained_prefix(cfg):
+    import pybullet_data
+    return cfg.pretrained if os.path.isabs(cfg.pretrained) else os.path.join(pybullet_data.getDataPath(), cfg.pretrained)
+
+
+# ---------------------------------------------------------------- rollouts
+def load_sources(cfg):
+    """Real train-split futures (K, 13, 2) and converted poses (M, 24, 3) when configured."""
+    from common.readers import read_source
+    from common.windows import build_windows
+    paths = poses = None
+    if cfg.real_paths:
+        tracks = read_source(cfg.real_paths, "auto", "train")
+        w = build_windows(tracks, 1, int(round(cfg.horizon * 2.5)), 2.5, split="train", path=cfg.real_paths)
+        paths = np.concatenate([w["obs"], w["pred"]], 1).astype(np.float64)
+        paths -= paths[:, :1]
+    if cfg.init_poses:
+        from common.schema import load
+        data = load(cfg.init_poses, "poses")
+        poses = data["pose"][data["pose_valid"]].astype(np.float64)
+    return paths, poses
+
+
+def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
+    """h0: a random frame of a random clip of `init_clips` (or, with p_init_poses, the clip frame
+    nearest to a random converted pose), at the origin with a random heading; tau_f: a generated
+    path that starts at the clip's speed within +-heading_noise_deg of the body's heading (or,
+    with p_real_paths, a real train-split future turned the same way); the root velocity is set
+    to tau_f's first step, as evaluate.py sets up a case."""
+    if poses is not None and rng.uniform() < cfg.p_init_poses:
+        state = states.for_case(np.zeros((2, 2)), np.zeros(2), poses[rng.integers(len(poses))], rng)
+    else:
+        clip = cfg.init_clips[rng.integers(len(cfg.init_clips))]
+        state = states.lib.state(clip, rng.uniform(0, states.lib.duration(clip)))
+    state = place(state, [0.0, 0.0], rng.uniform(-np.pi, np.pi))
+    speed = float(np.hypot(state.base_vel[0], state.base_vel[2]))
+    heading = heading_yup(state.base_orn) + np.deg2rad(cfg.heading_noise_deg) * rng.uniform(-1, 1)
+    if paths is not None and rng.uniform() < cfg.p_real_paths:
+        p = paths[rng.integers(len(paths))]
+        step = p[min(2, len(p) - 1)] - p[0]
+        turn = heading - (np.arctan2(step[1], step[0]) if np.linalg.norm(step) > 1e-3 else 0.0)
+        c, s = np.cos(turn), np.sin(turn)
+        traj = p @ np.array([[c, s], [-s, c]])
+    else:
+        traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=int(round(cfg.horizon * 2.5)) + 1)
+    return place(state, traj[0], heading_yup(state.base_orn), velocity=(traj[1] - traj[0]) * 2.5), traj
+
+
+def worker(conn, cfg, parent):
+    torch.set_num_threads(1)
+    states = InitialStates()
+    env = HumanoidEnv(RewardConfig(cfg.w_traj, cfg.w_style, cfg.w_power, cfg.max_dist),
+                      library=states.lib)
+    gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
+                              p_sharp=cfg.p_sharp)
+    paths, poses = load_sources(cfg)
+    policy = LocomotionPolicy()
+    while True:
+        if not conn.poll(1.0):
+            if os.getppid() != parent:          # the trainer died: do not linger
+                break
+            continue
+        msg = conn.recv()
+        if msg is None:
+            break
+        weights, seed, n = msg
+        policy.load_state_dict(weights)
+        rng = np.random.default_rng(seed)
+        gen = torch.Generator().manual_seed(seed)
+        obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths, poses))
+        buf = {k: [] for k in ("obs", "z", "logp", "reward", "terminal", "truncated", "next_obs")}
+        episodes, ep_ret, ep_err, ret, errs = [], [], [], 0.0, []
+        for k in range(n):
+            with torch.no_grad():
+                a, z, logp = policy.act(torch.from_numpy(obs)[None], generator=gen)
+            next_obs, r, done, info = env.step(a[0].numpy().astype(np.float64))
+            ret += r; errs.append(info["dist"])
+            end = done or env.t >= cfg.horizon - 1e-6
+            for key, v in (("obs", obs), ("z", z[0].numpy()), ("logp", float(logp[0])), ("reward", r),
+                           ("terminal", done), ("truncated", end and not done or k == n - 1),
+                           ("next_obs", next_obs)):
+                buf[key].append(v)
+            if end:
+                episodes.append((env.t, info["fell"])); ep_ret.append(ret); ep_err.append(np.mean(errs))
+                ret, errs = 0.0, []
+                obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths, poses))
+            else:
+                obs = next_obs
+        batch = {k: np.asarray(v, np.float32) for k, v in buf.items()}
+        batch["episodes"] = np.array([(l, f, r_, e) for (l, f), r_, e in zip(episodes, ep_ret, ep_err)], np.float64).reshape(-1, 4)
+        conn.send(batch)
+    env.close()
+
+
+def gae(values, next_values, batch, gamma, lam):
+    """Advantages and returns for one worker's sequential batch."""
+    n = len(values)
+    adv = np.zeros(n, np.float32)
+    last = 0.0
+    for t in range(n - 1, -1, -1):
+        if batch["terminal"][t]:
+            nv, last = 0.0, 0.0
+        elif batch["truncated"][t]:
+            nv, last = next_values[t], 0.0
+        else:
+            nv = values[t + 1]
+        delta = batch["reward"][t] + gamma * nv - values[t]
+        last = delta + gamma * lam * last
+        adv[t] = last
+    return adv, adv + values
+
+
+# ---------------------------------------------------------------- main
+def main(argv=None):
+    cfg = load_config(Config, argv, __doc__.splitlines()[0], "configs/train_locomotion.yaml")
+    seed_everything(cfg.seed)
+    n_workers = cfg.workers or os.cpu_count()
+    policy = LocomotionPolicy()
+    if cfg.warm_start:
+        warm_start(policy, pretrained_prefix(cfg))
+    actor_opt = torch.optim.Adam(policy.actor.parameters(), lr=cfg.actor_lr)
+    critic_opt = torch.optim.Adam(policy.critic.parameters(), lr=cfg.critic_lr)
+    start, samples, wall0 = 0, 0, 0.0
+    log_path = cfg.out + ".csv"
+    resume_path = cfg.out + ".resume.pt" if os.path.exists(cfg.out + ".resume.pt") else cfg.out
+    if cfg.resume and os.path.exists(resume_path):
+        ck = load_torch(resume_path)
+        if ck.get("kind") != "locomotion_policy" or "actor_opt" not in ck:
+            raise DataError(f"{resume_path}: not a resumable locomotion checkpoint (no optimiser state)")
+        policy.load_state_dict(ck["policy"])
+        actor_opt.load_state_dict(ck["actor_opt"]); critic_opt.load_state_dict(ck["critic_opt"])
+        start, samples, wall0 = ck["iteration"], ck["samples"], ck["wall_s"]
+        print(f"train_locomotion: resuming {resume_path} at iteration {start}")
+    elif os.path.exists(log_path):
+        os.remove(log_path)
+    save_config(cfg, cfg.out)
+
+    ctx = mp.get_context("fork")
+    pipes, procs = [], []
+    for _ in range(n_workers):
+        a, b = ctx.Pipe()
+        p = ctx.Process(target=worker, args=(b, cfg, os.getpid()), daemon=True)
+        p.start(); pipes.append(a); procs.append(p)
+    fields = ["iteration", "samples", "samples_per_s", "episodes", "episode_len_s", "return",
+              "track_error_m", "fall_rate", "noise", "loss_pi", "loss_v", "wall_s"]
+    t_start = time.time()
+    try:
+        bar = tqdm(range(start, cfg.iterations), initial=start, total=cfg.iterations, desc="PPO")
+        for it in bar:
+            t0 = time.time()
+            frac = min(1.0, it / max(cfg.noise_anneal_iters, 1))
+            policy.noise.fill_(cfg.noise_start + frac * (cfg.noise_end - cfg.noise_start))
+            weights = {k: v.clone() for k, v in policy.state_dict().items()}
+            for w, conn in enumerate(pipes):
+                conn.send((weights, cfg.seed * 1_000_003 + it * 1009 + w, cfg.steps_per_worker))
+            batches = [conn.recv() for conn in pipes]
+            t_roll = time.time() - t0
+
+            obs = torch.from_numpy(np.concatenate([b["obs"] for b in batches]))
+            advs, rets = [], []
+            with torch.no_grad():
+                for b in batches:
+                    v = policy.value(torch.from_numpy(b["obs"])).numpy()
+                    nv = policy.value(torch.from_numpy(b["next_obs"])).numpy()
+                    a, r = gae(v, nv, b, cfg.gamma, cfg.lam)
+                    advs.append(a); rets.append(r)
+            adv = torch.from_numpy(np.concatenate(advs)); ret = torch.from_numpy(np.concatenate(rets))
+            adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+            z = torch.from_numpy(np.concatenate([b["z"] for b in batches]))
+            logp_old = torch.from_numpy(np.concatenate([b["logp"] for b in batches]))
+            gen = torch.Generator().manual_seed(cfg.seed + it)
+            lp, lv = [], []
+            for _ in range(cfg.epochs):
+                for idx in torch.randperm(len(obs), generator=gen).split(cfg.minibatch):
+                    v = policy.value(obs[idx])
+                    loss_v = ((v - ret[idx]) ** 2).mean()
+                    critic_opt.zero_grad(); loss_v.backward(); critic_opt.step()
+                    lv.append(loss_v.item())
+                    if it < cfg.critic_warmup:
+                        continue
+                    logp = policy.log_prob(policy.mean_norm_action(obs[idx]), z[idx])
+                    ratio = torch.exp(logp - logp_old[idx])
+                    loss_pi = -torch.min(ratio * adv[idx],
+                                         torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * adv[idx]).mean()
+                    actor_opt.zero_grad(); loss_pi.backward(); actor_opt.step()
+                    lp.append(loss_pi.item())
+
+            # normalisers move after the update: during it, log-probs must be the rollout's
+            policy.task_norm.update(obs[:, -26:]); policy.critic_norm.update(obs)
+            samples += len(obs)
+            eps = np.concatenate([b["episodes"] for b in batches])
+            wall = wall0 + time.time() - t_start
+            row = {"iteration": it + 1, "samples": samples, "samples_per_s": len(obs) / (time.time() - t0),
+                   "episodes": len(eps), "episode_len_s": eps[:, 0].mean() if len(eps) else float("nan"),
+                   "return": eps[:, 2].mean() if len(eps) else float("nan"),
+                   "track_error_m": eps[:, 3].mean() if len(eps) else float("nan"),
+                   "fall_rate": eps[:, 1].mean() if len(eps) else float("nan"),
+                   "noise": float(policy.noise), "loss_pi": float(np.mean(lp)) if lp else 0.0,
+                   "loss_v": float(np.mean(lv)), "wall_s": wall}
+            new = not os.path.exists(log_path)
+            with open(log_path, "a", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=fields)
+                if new:
+                    w.writeheader()
+                w.writerow(row)
+            save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall)
+            bar.set_postfix(sps=f"{row['samples_per_s']:.0f}", err=f"{row['track_error_m']:.2f}",
+                            fall=f"{row['fall_rate']:.2f}", rollout=f"{t_roll:.1f}s")
+    finally:
+        for conn in pipes:
+            conn.send(None)
+        for p in procs:
+            p.join(timeout=10)
+    save_checkpoints(cfg, policy, actor_opt, critic_opt, max(start, cfg.iterations), samples,
+                     wall0 + time.time() - t_start)
+    return policy
+
+
+def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall):
+    slim = {"kind": "locomotion_policy", "policy": policy.state_dict(), "iteration": iteration,
+            "samples": samples, "wall_s": wall, "config": dataclasses.asdict(cfg)}
+    atomic_torch_save({**slim, "actor_opt": actor_opt.state_dict(),
+                       "critic_opt": critic_opt.state_dict()}, cfg.out + ".resume.pt")
+    atomic_torch_save(slim, cfg.out)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except DataError as e:
+        raise SystemExit(f"train_locomotion: error: {e}")
