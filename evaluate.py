@@ -3,6 +3,7 @@
   cases       build a case file: 4.8 s futures from ETH/UCY (or any tracks) windows, or from the
               trajectory generator (speed / turn ranges, x `scale` for impossible paths)
   locomotion  roll the frozen humanoid policy out on every case of a case file
+  score       score every case of a case file with a LocoVal checkpoint (train_locoval.py)
 
 Case file (npz): `trajectory` (N, 13, 2) future root positions at 2.5 fps over 4.8 s, point 0 =
 the current position, metres, any world yaw; optional `velocity` (N, 2) root velocity at t = 0
@@ -230,6 +231,29 @@ def film(cfg, path, frames=6):
     fig.savefig(tmp, dpi=100); plt.close(fig); os.replace(tmp, path)
 
 
+@dataclasses.dataclass
+class ScoreConfig:
+    checkpoint: str = "checkpoints/locoval_traj_vel.pt"
+    cases: str = "out/cases.npz"
+    out: str = "out/scores.npz"
+    seed: int = 0
+
+
+def score_cases(cfg):
+    """plausibility (N,) of every case by the LocoVal; its variant says which inputs it needs."""
+    from common.locoval import load_locoval
+    model = load_locoval(cfg.checkpoint)
+    cases = check_cases(read_npz(cfg.cases), cfg.cases)
+    need = {"traj_vel": ["velocity"], "traj_vel_pose": ["velocity", "pose"]}.get(model.variant, [])
+    missing = [k for k in need if k not in cases]
+    if missing:
+        raise DataError(f"{cfg.cases}: the '{model.variant}' LocoVal needs {missing}, which the case file lacks")
+    t = lambda k: torch.as_tensor(cases[k], dtype=torch.float32) if k in cases else None
+    with torch.no_grad():
+        p = model(t("trajectory"), t("velocity") if need else None, t("pose") if "pose" in need else None)
+    return {"plausibility": p.numpy()}
+
+
 def summary(out):
     return {"cases": int(len(out["fell"])), "success_rate": float(out["success"].mean()),
             "no_fall_rate": float(1 - out["fell"].mean()), "mean_error_m": float(out["mean_error"].mean()),
@@ -239,7 +263,7 @@ def summary(out):
 # ---------------------------------------------------------------- main
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
-    subs = {"cases": CasesConfig, "locomotion": LocomotionConfig}
+    subs = {"cases": CasesConfig, "locomotion": LocomotionConfig, "score": ScoreConfig}
     if not argv or argv[0] not in subs:
         raise SystemExit(f"usage: python evaluate.py {{{','.join(subs)}}} [--key value ...]\n\n{__doc__}")
     sub, rest = argv[0], argv[1:]
@@ -253,6 +277,13 @@ def main(argv=None):
         speeds = np.array([mean_speed(x) for x in t])
         print(f"evaluate cases: {len(t)} cases ({cfg.source}) -> {cfg.out}; mean speed "
               f"{speeds.mean():.2f} m/s (5-95 %: {np.percentile(speeds, 5):.2f}-{np.percentile(speeds, 95):.2f})")
+        return out
+    if sub == "score":
+        out = score_cases(cfg)
+        atomic_save_npz(cfg.out, **out)
+        save_config(cfg, cfg.out)
+        print(f"evaluate score: {len(out['plausibility'])} cases, mean plausibility "
+              f"{out['plausibility'].mean():.3f} -> {cfg.out}")
         return out
     out = evaluate_locomotion(cfg)
     atomic_save_npz(cfg.out, **out)

@@ -15,7 +15,7 @@ at the origin with a random heading, and follows a generated trajectory tau_f (c
 trajectories.py) whose start direction is the humanoid's heading +- `heading_noise_deg`, for
 `horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power.
 
-PPO: clipped objective (eps = clip), GAE(gamma, lambda), advantages normalised, observations
+PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
 exploration of fixed std `noise` in DeepMimic's normalised action units, annealed from
 noise_start to noise_end; Adam; one environment worker process per core. The critic trains alone
@@ -38,7 +38,9 @@ from common.config import load_config, save_config
 from common.humanoid import CLIPS, HumanoidEnv, InitialStates, RewardConfig, heading_yup, place
 from common.io import DataError, atomic_torch_save, load_torch, seed_everything
 from common.policy import LocomotionPolicy
+from common.schema import load
 from common.trajectories import GeneratorConfig, generate
+from common.windows import real_futures
 
 
 @dataclasses.dataclass
@@ -52,6 +54,7 @@ class Config:
     gamma: float = 0.99
     lam: float = 0.95
     clip: float = 0.2
+    target_kl: float = 0.02          # stop the actor's epochs of an iteration past this KL
     epochs: int = 4
     minibatch: int = 512
     actor_lr: float = 2e-5           # seed
@@ -175,16 +178,10 @@ def pretrained_prefix(cfg):
 # ---------------------------------------------------------------- rollouts
 def load_sources(cfg):
     """Real train-split futures (K, 13, 2) and converted poses (M, 24, 3) when configured."""
-    from common.readers import read_source
-    from common.windows import build_windows
     paths = poses = None
     if cfg.real_paths:
-        tracks = read_source(cfg.real_paths, "auto", "train")
-        w = build_windows(tracks, 1, int(round(cfg.horizon * 2.5)), 2.5, split="train", path=cfg.real_paths)
-        paths = np.concatenate([w["obs"], w["pred"]], 1).astype(np.float64)
-        paths -= paths[:, :1]
+        paths = real_futures(cfg.real_paths, int(round(cfg.horizon * 2.5)) + 1)
     if cfg.init_poses:
-        from common.schema import load
         data = load(cfg.init_poses, "poses")
         poses = data["pose"][data["pose_valid"]].astype(np.float64)
     return paths, poses
@@ -311,7 +308,8 @@ def main(argv=None):
         p = ctx.Process(target=worker, args=(b, cfg, os.getpid()), daemon=True)
         p.start(); pipes.append(a); procs.append(p)
     fields = ["iteration", "samples", "samples_per_s", "episodes", "episode_len_s", "return",
-              "track_error_m", "fall_rate", "noise", "loss_pi", "loss_v", "wall_s"]
+              "track_error_m", "fall_rate", "noise", "loss_pi", "approx_kl", "clip_frac", "actor_steps",
+              "loss_v", "wall_s"]
     t_start = time.time()
     try:
         bar = tqdm(range(start, cfg.iterations), initial=start, total=cfg.iterations, desc="PPO")
@@ -338,21 +336,28 @@ def main(argv=None):
             z = torch.from_numpy(np.concatenate([b["z"] for b in batches]))
             logp_old = torch.from_numpy(np.concatenate([b["logp"] for b in batches]))
             gen = torch.Generator().manual_seed(cfg.seed + it)
-            lp, lv = [], []
+            lp, lv, kls, clipped = [], [], [], []
+            actor_done = it < cfg.critic_warmup
             for _ in range(cfg.epochs):
                 for idx in torch.randperm(len(obs), generator=gen).split(cfg.minibatch):
                     v = policy.value(obs[idx])
                     loss_v = ((v - ret[idx]) ** 2).mean()
                     critic_opt.zero_grad(); loss_v.backward(); critic_opt.step()
                     lv.append(loss_v.item())
-                    if it < cfg.critic_warmup:
+                    if actor_done:
                         continue
                     logp = policy.log_prob(policy.mean_norm_action(obs[idx]), z[idx])
-                    ratio = torch.exp(logp - logp_old[idx])
+                    log_ratio = logp - logp_old[idx]
+                    ratio = torch.exp(log_ratio)
+                    kl = ((ratio - 1) - log_ratio).mean().item()          # approx KL(old || new)
+                    if kl > cfg.target_kl:                              # early stop this iteration
+                        actor_done = True
+                        continue
                     loss_pi = -torch.min(ratio * adv[idx],
                                          torch.clamp(ratio, 1 - cfg.clip, 1 + cfg.clip) * adv[idx]).mean()
                     actor_opt.zero_grad(); loss_pi.backward(); actor_opt.step()
-                    lp.append(loss_pi.item())
+                    lp.append(loss_pi.item()); kls.append(kl)
+                    clipped.append(((ratio - 1).abs() > cfg.clip).float().mean().item())
 
             # normalisers move after the update: during it, log-probs must be the rollout's
             policy.task_norm.update(obs[:, -26:]); policy.critic_norm.update(obs)
@@ -365,6 +370,8 @@ def main(argv=None):
                    "track_error_m": eps[:, 3].mean() if len(eps) else float("nan"),
                    "fall_rate": eps[:, 1].mean() if len(eps) else float("nan"),
                    "noise": float(policy.noise), "loss_pi": float(np.mean(lp)) if lp else 0.0,
+                   "approx_kl": float(np.mean(kls)) if kls else 0.0,
+                   "clip_frac": float(np.mean(clipped)) if clipped else 0.0, "actor_steps": len(lp),
                    "loss_v": float(np.mean(lv)), "wall_s": wall}
             new = not os.path.exists(log_path)
             with open(log_path, "a", newline="") as f:

@@ -194,15 +194,20 @@ class InitialStates:
     """Mocap frames of the shipped clips, as humanoid states and as heading-aligned SMPL-24 poses."""
 
     def __init__(self, library=None):
+        from common.kinematics import axis_rotation, yaw_of
         from common.readers import deepmimic_smpl24
-        from common.skeletons import heading_aligned
+        from common.skeletons import body_forward, heading_aligned
         self.lib = library or MotionLibrary()
-        self.keys, poses = [], []
+        self.keys, poses, vels = [], [], []
         for name, frames in self.lib.clips.items():
             smpl = deepmimic_smpl24(frames[:-1])
             poses.append(heading_aligned(smpl - smpl[:, :1]))
+            yaw = yaw_of(body_forward(smpl))
+            v = yup_to_world((frames[1:, 1:4] - frames[:-1, 1:4]) / frames[0, 0])[:, :2]
+            vels.append(np.einsum("nij,nj->ni", axis_rotation("z", -yaw)[:, :2, :2], v))
             self.keys += [(name, k * frames[0, 0]) for k in range(len(frames) - 1)]
-        self.poses = np.concatenate(poses)                              # (F, 24, 3)
+        self.poses = np.concatenate(poses)                              # (F, 24, 3) facing +x
+        self.velocities = np.concatenate(vels)                          # (F, 2) in that frame
 
     def for_case(self, traj, velocity, pose, rng, clip="humanoid3d_walk.txt"):
         """h0 for a case: the clip frame nearest to `pose` (else a random frame of `clip`), at

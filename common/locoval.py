@@ -1,0 +1,113 @@
+"""The LocoVal function: plausibility in [0, 1] of following tau_f from (j0, v_root0).
+
+Shared by train_locoval.py (training), train_htp.py (EmLoco loss) and evaluate.py (filter, score).
+
+    score = sigmoid(MLP(norm([canon(tau_f)[1:], canon(v_root0), canon(j0)])))
+
+Canonicalisation (seed A.2): translate everything so the humanoid starts at the origin
+(tau_f[0]), rotate by the yaw that turns the humanoid's heading to +x, which keeps the angles
+between tau_f, j0 and v_root0. The heading is defined whatever the first waypoint does: the body's
+facing (hip and shoulder axes) when j0 is given, else the direction of v_root0 when it moves
+(> 0.1 m/s), else the direction from tau_f[0] to the first waypoint more than 5 cm away, else +x.
+The official code divides by the first step, which is zero for a standing start.
+
+Variants: 'traj' (tau_f only), 'traj_vel' (+ v_root0; for data without poses, e.g. ETH/UCY),
+'traj_vel_pose' (+ j0, SMPL-24 pelvis-relative joints).
+"""
+import torch
+from torch import nn
+
+from common.io import DataError, load_torch
+
+VARIANTS = ("traj", "traj_vel", "traj_vel_pose")
+POINTS = 13
+LEFT_HIP, RIGHT_HIP, LEFT_SHOULDER, RIGHT_SHOULDER = 1, 2, 16, 17
+
+
+def heading(tau_f, v_root0=None, j0=None):
+    """(B, 2) unit heading of the humanoid at the current step."""
+    dirs = torch.zeros_like(tau_f[:, 0])
+    dirs[:, 0] = 1.0
+    disp = tau_f[:, 1:] - tau_f[:, :1]                               # (B, 12, 2)
+    far = disp.norm(dim=-1) > 0.05
+    first = torch.argmax(far.to(torch.int64), dim=1)
+    cand = disp[torch.arange(len(disp)), first]
+    dirs = torch.where(far.any(1, keepdim=True), cand, dirs)
+    if v_root0 is not None:
+        dirs = torch.where(v_root0.norm(dim=-1, keepdim=True) > 0.1, v_root0, dirs)
+    if j0 is not None:
+        left = (j0[:, LEFT_HIP, :2] - j0[:, RIGHT_HIP, :2] + j0[:, LEFT_SHOULDER, :2]
+                - j0[:, RIGHT_SHOULDER, :2])
+        facing = torch.stack([left[:, 1], -left[:, 0]], -1)           # forward = left x up
+        dirs = torch.where(facing.norm(dim=-1, keepdim=True) > 1e-3, facing, dirs)
+    return dirs / dirs.norm(dim=-1, keepdim=True).clamp_min(1e-9)
+
+
+def canonicalise(tau_f, v_root0=None, j0=None):
+    """-> features (B, F) without normalisation: tau_f[1:] (24), v_root0 (2), j0 (72) in the
+    humanoid's start frame (whichever are given)."""
+    h = heading(tau_f, v_root0, j0)
+    c, s = h[:, 0:1], h[:, 1:2]
+
+    def rot(xy):                                                      # (B, ..., 2) by -yaw
+        x, y = xy[..., 0], xy[..., 1]
+        shape = (-1,) + (1,) * (xy.dim() - 2)
+        cc, ss = c.reshape(shape), s.reshape(shape)
+        return torch.stack([cc * x + ss * y, -ss * x + cc * y], -1)
+
+    parts = [rot(tau_f[:, 1:] - tau_f[:, :1]).flatten(1)]
+    if v_root0 is not None:
+        parts.append(rot(v_root0))
+    if j0 is not None:
+        parts.append(torch.cat([rot(j0[..., :2]), j0[..., 2:]], -1).flatten(1))
+    return torch.cat(parts, -1)
+
+
+class LocoVal(nn.Module):
+    def __init__(self, variant, hidden=(256, 256)):
+        super().__init__()
+        if variant not in VARIANTS:
+            raise ValueError(f"unknown LocoVal variant '{variant}'; known: {VARIANTS}")
+        self.variant = variant
+        size = 24 + 2 * (variant != "traj") + 72 * (variant == "traj_vel_pose")
+        self.register_buffer("mean", torch.zeros(size))
+        self.register_buffer("std", torch.ones(size))
+        dims = [size, *hidden]
+        self.net = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(dims, dims[1:])], []),
+                                 nn.Linear(dims[-1], 1))
+
+    def features(self, tau_f, v_root0=None, j0=None):
+        need_v, need_j = self.variant != "traj", self.variant == "traj_vel_pose"
+        if need_v and v_root0 is None:
+            raise ValueError(f"the '{self.variant}' LocoVal needs v_root0")
+        if need_j and j0 is None:
+            raise ValueError(f"the '{self.variant}' LocoVal needs j0")
+        return canonicalise(tau_f, v_root0 if need_v else None, j0 if need_j else None)
+
+    def logits(self, tau_f, v_root0=None, j0=None):
+        x = (self.features(tau_f, v_root0, j0) - self.mean) / self.std
+        return self.net(x)[:, 0]
+
+    def score(self, tau_f, v_root0=None, j0=None):
+        """Differentiable plausibility (B,) in [0, 1] of torch tensors tau_f (B, 13, 2), v_root0
+        (B, 2), j0 (B, 24, 3); with a frozen model, gradients reach the inputs only."""
+        return torch.sigmoid(self.logits(tau_f, v_root0, j0))
+
+    forward = score
+
+
+def load_locoval(path, variant=None):
+    """A frozen LocoVal (eval mode, no gradients into its weights) from train_locoval.py."""
+    ck = load_torch(path)
+    if not isinstance(ck, dict) or ck.get("kind") != "locoval":
+        raise DataError(f"{path}: not a LocoVal checkpoint (made by train_locoval.py)")
+    if variant is not None and ck["variant"] != variant:
+        raise DataError(f"{path}: this LocoVal is the '{ck['variant']}' variant, "
+                        f"'{variant}' was asked for")
+    model = LocoVal(ck["variant"], tuple(ck["hidden"]))
+    try:
+        model.load_state_dict(ck["model"])
+    except (RuntimeError, KeyError) as e:
+        raise DataError(f"{path}: LocoVal weights do not fit ({e})") from None
+    return model.eval().requires_grad_(False)
+

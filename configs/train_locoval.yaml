@@ -1,0 +1,1 @@
+# defaults live in train_locoval.py Config; override here

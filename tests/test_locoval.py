@@ -1,0 +1,109 @@
+"""The LocoVal: canonicalisation, frozen gradients, checkpoints, a tiny training run, scoring."""
+import numpy as np
+import pytest
+import torch
+
+import evaluate
+import train_locoval
+from common.io import DataError, atomic_save_npz
+from common.locoval import VARIANTS, LocoVal, heading, load_locoval
+
+
+def _inputs(n=6, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    tau = torch.cumsum(torch.randn(n, 13, 2, generator=g) * 0.4, 1) + torch.randn(n, 1, 2, generator=g)
+    v = torch.randn(n, 2, generator=g)
+    j0 = torch.randn(n, 24, 3, generator=g) * 0.3
+    return tau, v, j0
+
+
+def _rotate(tau, v, j0, yaw, shift):
+    c, s = np.cos(yaw), np.sin(yaw)
+    R = torch.tensor([[c, -s], [s, c]], dtype=torch.float32)
+    j = j0.clone(); j[..., :2] = j0[..., :2] @ R.T
+    return tau @ R.T + torch.tensor(shift, dtype=torch.float32), v @ R.T, j
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_score_invariant_to_world_rotation_and_translation(variant):
+    torch.manual_seed(0)
+    model = LocoVal(variant).eval()
+    tau, v, j0 = _inputs()
+    a = model(tau, v, j0)
+    b = model(*_rotate(tau, v, j0, 2.1, (5.0, -3.0)))
+    assert torch.allclose(a, b, atol=1e-5)
+
+
+def test_heading_defined_for_a_standing_start():
+    tau = torch.zeros(2, 13, 2)
+    tau[1, 5:] = torch.tensor([0.0, 1.0])            # starts moving after 2 s, along +y
+    h = heading(tau)
+    assert torch.isfinite(h).all() and torch.allclose(h[1], torch.tensor([0.0, 1.0]))
+    assert torch.allclose(h[0], torch.tensor([1.0, 0.0]))
+
+
+def test_gradient_reaches_tau_f_not_the_frozen_network(tmp_path):
+    path = tmp_path / "lv.pt"
+    m = LocoVal("traj_vel")
+    torch.save({"kind": "locoval", "variant": "traj_vel", "hidden": [256, 256], "model": m.state_dict()}, path)
+    model = load_locoval(str(path), "traj_vel")
+    before = [p.clone() for p in model.parameters()]
+    tau, v, _ = _inputs()
+    tau.requires_grad_(True)
+    loss = ((model(tau, v) - 1) ** 2).mean()                       # the EmLoco loss
+    loss.backward()
+    assert tau.grad is not None and tau.grad.abs().sum() > 0
+    assert all(p.grad is None and not p.requires_grad for p in model.parameters())
+    opt = torch.optim.Adam([tau], lr=0.1); opt.step()
+    assert all(torch.equal(a, b) for a, b in zip(before, model.parameters()))
+    assert not model.training
+
+
+def test_loading_checks_variant_and_kind(tmp_path):
+    path = tmp_path / "lv.pt"
+    torch.save({"kind": "locoval", "variant": "traj", "hidden": [256, 256], "model": LocoVal("traj").state_dict()}, path)
+    with pytest.raises(DataError, match="is the 'traj' variant, 'traj_vel_pose' was asked for"):
+        load_locoval(str(path), "traj_vel_pose")
+    torch.save({"kind": "locomotion_policy"}, path)
+    with pytest.raises(DataError, match="not a LocoVal checkpoint"):
+        load_locoval(str(path))
+    with pytest.raises(ValueError, match="needs v_root0"):
+        LocoVal("traj_vel")(torch.zeros(1, 13, 2))
+
+
+def test_metrics_hand_cases():
+    assert train_locoval.roc_auc(np.array([0.9, 0.8, 0.3, 0.2]), np.array([1, 1, 0, 0], bool)) == 1.0
+    assert train_locoval.roc_auc(np.array([0.5, 0.5]), np.array([1, 0], bool)) == 0.5
+    assert train_locoval.roc_auc(np.array([0.1, 0.9, 0.5, 0.3]), np.array([1, 0, 1, 0], bool)) == 0.25
+    assert train_locoval.spearman(np.arange(6), np.arange(6) ** 3) == pytest.approx(1.0)
+    edits = train_locoval.impossible_edits(np.cumsum(np.ones((3, 13, 2)) * 0.5, 1), np.random.default_rng(0))
+    assert set(edits) == {"x3_speed", "teleport", "reversal", "zigzag"} and edits["teleport"].shape == (3, 13, 2)
+
+
+def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
+    import train_locomotion
+    from common.policy import LocomotionPolicy
+    policy = tmp_path / "p.pt"
+    p = LocomotionPolicy()
+    train_locomotion.warm_start(p, train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    torch.save({"kind": "locomotion_policy", "policy": p.state_dict(), "iteration": 0}, policy)
+    args = ["--policy", str(policy), "--cache", str(tmp_path / "pairs.npz"), "--out-dir", str(tmp_path),
+            "--n-pairs", "24", "--n-test", "8", "--epochs", "2", "--workers", "1",
+            "--real-paths", "demo/demo_tracks.npz"]
+    report = train_locoval.main(args)
+    assert set(report["variants"]) == set(VARIANTS)
+    cache = np.load(tmp_path / "pairs.npz")
+    assert "sha256" in str(cache["policy"]) and cache["train_traj"].shape == (24, 13, 2)
+    assert ((cache["train_plausibility"] >= 0) & (cache["train_plausibility"] <= 1)).all()
+    mtime = (tmp_path / "pairs.npz").stat().st_mtime
+    train_locoval.main(args)                                        # reuses the labels
+    assert (tmp_path / "pairs.npz").stat().st_mtime == mtime
+    cases = tmp_path / "cases.npz"
+    atomic_save_npz(cases, trajectory=cache["test_traj"], velocity=cache["test_vel"])
+    out = evaluate.main(["score", "--checkpoint", str(tmp_path / "locoval_traj_vel.pt"),
+                         "--cases", str(cases), "--out", str(tmp_path / "s.npz")])
+    assert out["plausibility"].shape == (8,)
+    with pytest.raises(DataError, match="needs \\['velocity', 'pose'\\]"):
+        atomic_save_npz(cases, trajectory=cache["test_traj"])
+        evaluate.main(["score", "--checkpoint", str(tmp_path / "locoval_traj_vel_pose.pt"),
+                       "--cases", str(cases), "--out", str(tmp_path / "s.npz")])

@@ -1,0 +1,345 @@
+"""Stage 1b (seed A.2): learn the LocoVal function from rollouts of the frozen humanoid.
+
+Reads   the locomotion policy (checkpoints/locomotion.pt); optionally real train-split paths
+        (`real_paths`: tracks/poses .npz or an ETH/UCY folder) and converted poses (`poses`).
+Writes  <cache>                 labelled pairs (tau_f, v_root0, j0, plausibility, source, fell,
+                                mean_error), recording the policy checkpoint that labelled them
+        <out_dir>/locoval_<variant>.pt   one checkpoint per variant (best validation loss)
+        <out_dir>/locoval_<variant>.pt.csv  per-epoch log;  <out_dir>/locoval_report.json
+        <out_dir>/locoval_calibration.png, locoval_speed_turn.png
+
+Pairs (h0, tau_f): j0 is a frame of any shipped clip (walk, run, turns; all phases) or a converted
+dataset pose, turned to a random heading; v_root0 is the clip's root velocity scaled by 0.5-1.5,
+or a random velocity (0-3 m/s, within 45 deg of the facing); tau_f is generated (common/
+trajectories.py) either from v_root0 (speed and direction) or with no alignment to it at all (as
+the seed), or is a real train-split future. Test-split paths are never used. Each pair is labelled
+by a rollout of the frozen policy (evaluate.py locomotion): the measured plausibility
+    p = (1/S) sum_s exp(-2 d_s^2), d_s := inf after a fall.
+The LocoVal (common/locoval.py) is trained on canonicalised inputs with the binary cross-entropy
+to the soft label p, AdamW lr 1e-3 with cosine annealing (seed A.2); a validation split is drawn
+within each source and the best epoch is kept.
+"""
+import dataclasses
+import hashlib
+import json
+import os
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+import evaluate
+from common.config import load_config, save_config
+from common.humanoid import InitialStates
+from common.io import DataError, atomic_save_npz, atomic_torch_save, atomic_write_text, read_npz, seed_everything
+from common.locoval import VARIANTS, LocoVal, canonicalise
+from common.policy import load_policy
+from common.schema import load
+from common.skeletons import heading_aligned
+from common.trajectories import FPS, POINTS, GeneratorConfig, generate
+from common.windows import real_futures
+
+
+@dataclasses.dataclass
+class Config:
+    policy: str = "checkpoints/locomotion.pt"
+    cache: str = "out/locoval_pairs.npz"
+    out_dir: str = "checkpoints"
+    variants: tuple = VARIANTS
+    n_pairs: int = 12000             # labelled pairs for training + validation
+    n_test: int = 2000               # held-out pairs (other seed), never trained on
+    p_real: float = 0.3              # share of tau_f from real_paths (when given)
+    p_unaligned: float = 0.5         # share of generated tau_f with no alignment to v_root0
+    p_dataset_pose: float = 0.5      # share of j0 from `poses` (when given)
+    real_paths: str = ""
+    poses: str = ""
+    workers: int = 0
+    hidden: tuple = (256, 256)
+    lr: float = 1e-3                 # seed
+    weight_decay: float = 1e-4
+    epochs: int = 150
+    batch: int = 256
+    val_fraction: float = 0.1
+    eth_ucy: str = ""                # ETH/UCY root: score real test futures vs impossible edits
+    eth_scenes: tuple = ("hotel", "univ", "zara1", "zara2")   # eth: its time axis is off (README)
+    seed: int = 0
+
+
+# ---------------------------------------------------------------- pairs
+def _rot(xy, yaw):
+    """Rotate row vectors (..., 2) by +yaw."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return xy @ np.array([[c, s], [-s, c]])
+
+
+def sample_pairs(n, rng, cfg, states, real=None, poses=None):
+    """n unlabelled pairs: tau_f (n, 13, 2), v_root0 (n, 2), j0 (n, 24, 3), source (n,)."""
+    gen = GeneratorConfig()
+    out = {k: [] for k in ("traj", "vel", "pose", "source")}
+    for _ in range(n):
+        if poses is not None and rng.uniform() < cfg.p_dataset_pose:
+            j, clip_v = poses[rng.integers(len(poses))], None        # facing +x
+        else:
+            k = rng.integers(len(states.keys))
+            j, clip_v = states.poses[k], states.velocities[k]
+        if clip_v is not None and rng.uniform() < 0.5:
+            v = clip_v * rng.uniform(0.5, 1.5)
+        else:
+            a = rng.uniform(-np.pi / 4, np.pi / 4)
+            v = rng.uniform(0, 3) * np.array([np.cos(a), np.sin(a)])
+        if real is not None and rng.uniform() < cfg.p_real:
+            tr, src = _rot(real[rng.integers(len(real))], rng.uniform(-np.pi, np.pi)), "real"
+        elif rng.uniform() < cfg.p_unaligned:
+            tr, src = generate(rng, gen), "generator_unaligned"
+        else:
+            tr, src = generate(rng, gen, v0=np.linalg.norm(v), heading0=np.arctan2(v[1], v[0])), "generator"
+        yaw = rng.uniform(-np.pi, np.pi)                            # the whole pair to a random heading
+        c, s = np.cos(yaw), np.sin(yaw)
+        out["traj"].append(_rot(tr, yaw))
+        out["vel"].append(_rot(v[None], yaw)[0])
+        out["pose"].append(j @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]).T)
+        out["source"].append(src)
+    return (np.array(out["traj"]), np.array(out["vel"]), np.array(out["pose"], np.float32),
+            np.array(out["source"]))
+
+
+def policy_id(path):
+    with open(path, "rb") as f:
+        digest = hashlib.sha256(f.read()).hexdigest()[:16]
+    _, ck = load_policy(path)
+    return f"{os.path.abspath(path)} sha256:{digest} iteration {ck.get('iteration')}"
+
+
+def label(cfg, name, traj, vel, pose, seed):
+    """Roll the frozen policy out on the pairs (evaluate.py locomotion)."""
+    cases = cfg.cache + f".{name}.cases.npz"
+    atomic_save_npz(cases, trajectory=traj, velocity=vel, pose=pose)
+    out = evaluate.evaluate_locomotion(evaluate.LocomotionConfig(
+        checkpoint=cfg.policy, cases=cases, workers=cfg.workers, film=-1, seed=seed))
+    os.remove(cases)
+    return out
+
+
+def build_cache(cfg):
+    """Sample and label the training and held-out pairs, or reuse the cache if it matches."""
+    pid = policy_id(cfg.policy)
+    if os.path.exists(cfg.cache):
+        data = read_npz(cfg.cache)
+        if str(data.get("policy")) == pid and len(data["train_traj"]) == cfg.n_pairs \
+                and len(data["test_traj"]) == cfg.n_test:
+            print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
+            return data
+        print(f"train_locoval: {cfg.cache} was made with another policy or size: relabelling")
+    real = poses = None
+    if cfg.real_paths:
+        real = real_futures(cfg.real_paths, POINTS)
+    if cfg.poses:
+        d = load(cfg.poses, "poses")
+        poses = heading_aligned(d["pose"][d["pose_valid"]].astype(np.float64))
+    states = InitialStates()
+    data = {"policy": np.asarray(pid)}
+    for name, n, seed in (("train", cfg.n_pairs, cfg.seed), ("test", cfg.n_test, cfg.seed + 1_000_000)):
+        rng = np.random.default_rng(seed)
+        traj, vel, pose, source = sample_pairs(n, rng, cfg, states, real, poses)
+        out = label(cfg, name, traj, vel, pose, seed)
+        data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose,
+                     f"{name}_source": source, **{f"{name}_{k}": v for k, v in out.items()}})
+    atomic_save_npz(cfg.cache, **data)
+    return data
+
+
+# ---------------------------------------------------------------- metrics
+def spearman(a, b):
+    ra, rb = np.argsort(np.argsort(a)), np.argsort(np.argsort(b))
+    return float(np.corrcoef(ra, rb)[0, 1])
+
+
+def roc_auc(score, positive):
+    """Probability that a positive scores above a negative (ties count half)."""
+    pos, neg = score[positive], score[~positive]
+    if len(pos) == 0 or len(neg) == 0:
+        return float("nan")
+    order = np.argsort(np.concatenate([pos, neg]), kind="mergesort")
+    ranks = np.empty(len(order)); ranks[order] = np.arange(1, len(order) + 1)
+    allv = np.concatenate([pos, neg])
+    for v in np.unique(allv):                        # average ranks of ties
+        m = allv == v
+        ranks[m] = ranks[m].mean()
+    return float((ranks[:len(pos)].sum() - len(pos) * (len(pos) + 1) / 2) / (len(pos) * len(neg)))
+
+
+def impossible_edits(traj, rng):
+    """Physically impossible versions of real futures (N, 13, 2): x3 speed, a 3 m teleport, a
+    reversal at full speed half way, a +-1 m zigzag every 0.4 s."""
+    start, disp = traj[:, :1], traj - traj[:, :1]
+    k = rng.integers(2, 11, size=len(traj))
+    teleport = traj.copy()
+    for i, j in enumerate(k):
+        a = rng.uniform(0, 2 * np.pi)
+        teleport[i, j:] += 3.0 * np.array([np.cos(a), np.sin(a)])
+    rev = traj.copy()
+    rev[:, 7:] = traj[:, 6:7] - (traj[:, 7:] - traj[:, 6:7]) * 2
+    side = np.stack([-disp[:, -1, 1], disp[:, -1, 0]], -1)
+    side /= np.linalg.norm(side, axis=-1, keepdims=True) + 1e-9
+    zig = traj + side[:, None] * np.where(np.arange(13) % 2, 1.0, -1.0)[None, :, None] * (np.arange(13) > 0)[None, :, None]
+    return {"x3_speed": start + 3 * disp, "teleport": teleport, "reversal": rev, "zigzag": zig}
+
+
+def eth_edit_test(cfg, model):
+    """AUC of the LocoVal separating real ETH/UCY test futures from impossible edits of them."""
+    case_cfg = evaluate.CasesConfig(source="eth_ucy", data=cfg.eth_ucy, scenes=cfg.eth_scenes,
+                                    max_per_scene=500, seed=cfg.seed)
+    cases = evaluate.build_cases(case_cfg)
+    traj, vel = cases["trajectory"], cases["velocity"]
+    moving = np.linalg.norm(traj[:, -1] - traj[:, 0], axis=-1) > 1.0     # edits of standing are moot
+    traj, vel = traj[moving], vel[moving]
+    score = lambda t, v: model(torch.as_tensor(t, dtype=torch.float32), torch.as_tensor(v, dtype=torch.float32)).detach().numpy()
+    real = score(traj, vel)
+    out = {"real_futures": int(len(real)), "real_mean_score": float(real.mean()), "auc": {}}
+    fake_all = []
+    for name, t in impossible_edits(traj, np.random.default_rng(cfg.seed)).items():
+        fake = score(t, vel)
+        fake_all.append(fake)
+        out["auc"][name] = roc_auc(np.r_[real, fake], np.r_[np.ones(len(real), bool), np.zeros(len(fake), bool)])
+    fake = np.concatenate(fake_all)
+    out["auc"]["all"] = roc_auc(np.r_[real, fake], np.r_[np.ones(len(real), bool), np.zeros(len(fake), bool)])
+    return out
+
+
+# ---------------------------------------------------------------- training
+def tensors(data, split, idx=None):
+    t = {k: torch.as_tensor(data[f"{split}_{k}"], dtype=torch.float32) for k in ("traj", "vel", "pose", "plausibility")}
+    return t if idx is None else {k: v[idx] for k, v in t.items()}
+
+
+def train_variant(cfg, variant, data, train_idx, val_idx):
+    torch.manual_seed(cfg.seed)
+    model = LocoVal(variant, cfg.hidden)
+    tr, va = tensors(data, "train", train_idx), tensors(data, "train", val_idx)
+    with torch.no_grad():
+        f = model.features(tr["traj"], tr["vel"], tr["pose"])
+        model.mean.copy_(f.mean(0)); model.std.copy_(f.std(0).clamp_min(1e-3))
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, cfg.epochs)
+    bce = torch.nn.functional.binary_cross_entropy_with_logits
+    gen = torch.Generator().manual_seed(cfg.seed)
+    best, best_state, rows = float("inf"), None, []
+    for epoch in tqdm(range(cfg.epochs), desc=f"LocoVal {variant}"):
+        model.train()
+        for idx in torch.randperm(len(tr["traj"]), generator=gen).split(cfg.batch):
+            loss = bce(model.logits(tr["traj"][idx], tr["vel"][idx], tr["pose"][idx]), tr["plausibility"][idx])
+            opt.zero_grad(); loss.backward(); opt.step()
+        sched.step()
+        model.eval()
+        with torch.no_grad():
+            val = bce(model.logits(va["traj"], va["vel"], va["pose"]), va["plausibility"]).item()
+        rows.append(f"{epoch + 1},{loss.item():.6f},{val:.6f}")
+        if val < best:
+            best, best_state = val, {k: v.clone() for k, v in model.state_dict().items()}
+    model.load_state_dict(best_state)
+    return model.eval(), best, rows
+
+
+def predict(model, data, split):
+    t = tensors(data, split)
+    with torch.no_grad():
+        return model(t["traj"], t["vel"], t["pose"]).numpy()
+
+
+# ---------------------------------------------------------------- figures
+def figures(cfg, models, data, states):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    y = data["test_plausibility"]
+    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    bins = np.linspace(0, 1, 11)
+    for variant, model in models.items():
+        p = predict(model, data, "test")
+        k = np.clip(np.digitize(p, bins) - 1, 0, 9)
+        xs = [p[k == b].mean() for b in range(10) if (k == b).any()]
+        ys = [y[k == b].mean() for b in range(10) if (k == b).any()]
+        ax.plot(xs, ys, "o-", label=variant)
+    ax.plot([0, 1], [0, 1], "k--", lw=0.8)
+    ax.set_xlabel("predicted plausibility (bin mean)"); ax.set_ylabel("measured plausibility")
+    ax.set_title(f"LocoVal calibration, {len(y)} held-out rollouts", fontsize=9); ax.legend(fontsize=8)
+    fig.tight_layout(); fig.savefig(os.path.join(cfg.out_dir, "locoval_calibration.png"), dpi=110); plt.close(fig)
+
+    # a straight walker: walk-clip pose and velocity along +x; paths of given speed / turn rate
+    k = [i for i, (n, _) in enumerate(states.keys) if n == "humanoid3d_walk.txt"][0]
+    j0 = torch.as_tensor(states.poses[k], dtype=torch.float32)[None]
+    t = np.arange(POINTS) / FPS
+    speeds = np.linspace(0, 5, 41)
+    rates = np.linspace(0, 120, 41)
+    def scores(paths, v):
+        tau = torch.as_tensor(np.array(paths), dtype=torch.float32)
+        vv = torch.as_tensor(np.array(v), dtype=torch.float32)
+        with torch.no_grad():
+            return {n: m(tau, vv, j0.expand(len(tau), 24, 3)).numpy() for n, m in models.items()}
+    by_speed = scores([np.stack([s * t, 0 * t], -1) for s in speeds], [[s, 0.0] for s in speeds])
+    arcs = []
+    for r in np.deg2rad(rates):
+        yaw = r * t
+        step = 1.2 / FPS * np.stack([np.cos(yaw[:-1]), np.sin(yaw[:-1])], -1)
+        arcs.append(np.concatenate([[[0.0, 0.0]], np.cumsum(step, 0)]))
+    by_turn = scores(arcs, [[1.2, 0.0]] * len(rates))
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6))
+    for n in models:
+        axes[0].plot(speeds, by_speed[n], label=n); axes[1].plot(rates, by_turn[n], label=n)
+    axes[0].set_xlabel("path speed [m/s] (v_root0 the same)"); axes[1].set_xlabel("turn rate [deg/s] at 1.2 m/s")
+    for ax in axes:
+        ax.set_ylabel("LocoVal score"); ax.set_ylim(0, 1); ax.legend(fontsize=8)
+    fig.suptitle("LocoVal of a straight walker (walk-clip pose)", fontsize=10)
+    fig.tight_layout(); fig.savefig(os.path.join(cfg.out_dir, "locoval_speed_turn.png"), dpi=110); plt.close(fig)
+
+
+# ---------------------------------------------------------------- main
+def main(argv=None):
+    cfg = load_config(Config, argv, __doc__.splitlines()[0], "configs/train_locoval.yaml")
+    seed_everything(cfg.seed)
+    bad = set(cfg.variants) - set(VARIANTS)
+    if bad:
+        raise DataError(f"unknown LocoVal variant(s) {sorted(bad)}; known: {list(VARIANTS)}")
+    data = build_cache(cfg)
+    source = data["train_source"]
+    rng = np.random.default_rng(cfg.seed)
+    val_mask = np.zeros(len(source), bool)
+    for s in np.unique(source):                     # validation split within each source
+        idx = np.flatnonzero(source == s)
+        val_mask[rng.choice(idx, max(1, int(cfg.val_fraction * len(idx))), replace=False)] = True
+    train_idx, val_idx = np.flatnonzero(~val_mask), np.flatnonzero(val_mask)
+    os.makedirs(cfg.out_dir, exist_ok=True)
+    report = {"policy": str(data["policy"]), "pairs": int(len(source)), "test_pairs": int(len(data["test_traj"])),
+              "label_success_rate": float(data["train_success"].mean()), "variants": {}}
+    models = {}
+    y, success = data["test_plausibility"], data["test_success"]
+    for variant in cfg.variants:
+        model, best, rows = train_variant(cfg, variant, data, train_idx, val_idx)
+        p = predict(model, data, "test")
+        m = {"val_bce": best, "test_spearman": spearman(p, y), "test_auc_success": roc_auc(p, success),
+             "test_mae": float(np.abs(p - y).mean())}
+        report["variants"][variant] = m
+        path = os.path.join(cfg.out_dir, f"locoval_{variant}.pt")
+        atomic_torch_save({"kind": "locoval", "variant": variant, "hidden": list(cfg.hidden),
+                           "model": model.state_dict(), "policy": str(data["policy"]),
+                           "config": dataclasses.asdict(cfg), "metrics": m}, path)
+        atomic_write_text(path + ".csv", "epoch,train_bce,val_bce\n" + "\n".join(rows) + "\n")
+        save_config(cfg, path)
+        models[variant] = model
+        print(f"  {variant}: held-out Spearman {m['test_spearman']:.3f}, AUC(success) "
+              f"{m['test_auc_success']:.3f}, MAE {m['test_mae']:.3f} -> {path}")
+    if cfg.eth_ucy and "traj_vel" in models:
+        report["eth_ucy_real_vs_impossible"] = eth_edit_test(cfg, models["traj_vel"])
+        e = report["eth_ucy_real_vs_impossible"]
+        print(f"  ETH/UCY test futures vs impossible edits (traj_vel): AUC {e['auc']['all']:.3f}, "
+              f"real mean score {e['real_mean_score']:.3f}")
+    figures(cfg, models, data, InitialStates())
+    atomic_write_text(os.path.join(cfg.out_dir, "locoval_report.json"), json.dumps(report, indent=1))
+    return report
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except DataError as e:
+        raise SystemExit(f"train_locoval: error: {e}")
