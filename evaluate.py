@@ -4,6 +4,10 @@
               trajectory generator (speed / turn ranges, x `scale` for impossible paths)
   locomotion  roll the frozen humanoid policy out on every case of a case file
   score       score every case of a case file with a LocoVal checkpoint (train_locoval.py)
+  metrics     ADE/FDE over heads, minADE/minFDE, per-step error, chi-square of motion
+              primitives, and with a LocoVal: plausibility, ADE per score bin, the LocoVal filter
+              (lambda_ sweep) of a predictions file: pred (N, K, T, 2), gt (N, T, 2),
+              obs (N, To, 2), optional obs_pose (N, To, 24, 3), fps, optional ids (N,)
 
 Case file (npz): `trajectory` (N, 13, 2) future root positions at 2.5 fps over 4.8 s, point 0 =
 the current position, metres, any world yaw; optional `velocity` (N, 2) root velocity at t = 0
@@ -231,6 +235,139 @@ def film(cfg, path, frames=6):
     fig.savefig(tmp, dpi=100); plt.close(fig); os.replace(tmp, path)
 
 
+# ---------------------------------------------------------------- predictions and metrics
+def check_predictions(data, path):
+    """A predictions file: pred (N, K, T, 2), gt (N, T, 2), obs (N, To, 2), optional obs_pose
+    (N, To, 24, 3), fps, optional ids (N,)."""
+    missing = [k for k in ("pred", "gt", "obs", "fps") if k not in data]
+    if missing:
+        raise DataError(f"{path}: missing key(s) {missing}; found {sorted(data)}")
+    pred, gt, obs = data["pred"], data["gt"], data["obs"]
+    if pred.ndim != 4 or pred.shape[-1] != 2 or len(pred) == 0:
+        raise DataError(f"{path}: 'pred' has shape {pred.shape}, expected (N, K, T, 2)")
+    n, _, T, _ = pred.shape
+    for k, shape in (("gt", (n, T, 2)), ("obs", (n, obs.shape[1] if obs.ndim == 3 else -1, 2))):
+        if data[k].shape != shape:
+            raise DataError(f"{path}: '{k}' has shape {data[k].shape}, expected {shape}")
+    if obs.shape[1] < 2:
+        raise DataError(f"{path}: 'obs' needs at least 2 observed frames, has {obs.shape[1]}")
+    if "obs_pose" in data and data["obs_pose"].shape != (n, obs.shape[1], 24, 3):
+        raise DataError(f"{path}: 'obs_pose' has shape {data['obs_pose'].shape}, expected {(n, obs.shape[1], 24, 3)}")
+    for k in ("pred", "gt", "obs", "obs_pose"):
+        if k in data and not np.isfinite(data[k]).all():
+            raise DataError(f"{path}: '{k}' holds NaN or inf")
+    return data
+
+
+def displacement(pred, gt):
+    """Per-head errors: ade (N, K), fde (N, K), and per-step error (N, K, T)."""
+    err = np.linalg.norm(pred - gt[:, None], axis=-1)
+    return err.mean(-1), err[..., -1], err
+
+
+def trajectory_metrics(pred, gt, keep=None):
+    """ADE/FDE averaged over (kept) heads, as the seed reports them, and minADE/minFDE over them.
+    keep (N, K) bool: heads that count (default all)."""
+    ade, fde, _ = displacement(pred, gt)
+    keep = np.ones(ade.shape, bool) if keep is None else keep
+    n = keep.sum(1)
+    return {"ADE": float(((ade * keep).sum(1) / n).mean()), "FDE": float(((fde * keep).sum(1) / n).mean()),
+            "minADE": float(np.where(keep, ade, np.inf).min(1).mean()),
+            "minFDE": float(np.where(keep, fde, np.inf).min(1).mean())}
+
+
+# Motion primitives (seed Table 2): bins of speed [m/s], acceleration [m/s^2] and heading change
+# rate [rad/s] (the derivative of the heading, wrapped to (-pi, pi]; the official code divides the
+# heading itself by dt).
+PRIMITIVE_BINS = {"speed": np.arange(0.0, 4.01, 0.25), "acceleration": np.arange(-4.0, 4.01, 0.5),
+                  "heading_rate": np.linspace(-np.pi, np.pi, 17)}
+
+
+def motion_primitives(traj, fps):
+    """traj (..., T, 2) -> speed (..., T-1), acceleration (..., T-2), heading rate (..., T-2)."""
+    step = np.diff(traj, axis=-2)
+    speed = np.linalg.norm(step, axis=-1) * fps
+    head = np.arctan2(step[..., 1], step[..., 0])
+    dhead = np.angle(np.exp(1j * np.diff(head, axis=-1)))
+    return {"speed": speed, "acceleration": np.diff(speed, axis=-1) * fps, "heading_rate": dhead * fps}
+
+
+def chi_square(a, b, bins):
+    """Chi-square distance 0.5 sum (p - q)^2 / (p + q) of two histograms (values clipped into
+    the outer bins), each normalised to sum 1."""
+    p = np.histogram(np.clip(a, bins[0], bins[-1]), bins)[0].astype(float)
+    q = np.histogram(np.clip(b, bins[0], bins[-1]), bins)[0].astype(float)
+    p, q = p / max(p.sum(), 1), q / max(q.sum(), 1)
+    m = (p + q) > 0
+    return float(0.5 * ((p[m] - q[m]) ** 2 / (p[m] + q[m])).sum())
+
+
+def locoval_filter(scores, lambda_):
+    """Keep heads with score >= lambda_; where none passes, keep the best-scored head.
+    scores (N, K) -> keep (N, K) bool, fallback (N,) bool (the sample used the fallback)."""
+    keep = scores >= lambda_
+    fallback = ~keep.any(1)
+    keep[fallback, np.argmax(scores[fallback], 1)] = True
+    return keep, fallback
+
+
+def filter_report(pred, gt, scores, lambda_):
+    """Metrics with the filter at lambda_, and of the rejected heads: a fallback head is kept, so it
+    is neither counted nor summed among the rejected (the official code sums it without counting)."""
+    keep, fallback = locoval_filter(scores, lambda_)
+    ade, fde, _ = displacement(pred, gt)
+    rejected = ~keep
+    r = {"lambda": float(lambda_), **trajectory_metrics(pred, gt, keep),
+         "rejected_heads": int(rejected.sum()), "rejected_share": float(rejected.mean()),
+         "fallback_samples": int(fallback.sum())}
+    r["rejected_ADE"] = float(ade[rejected].mean()) if rejected.any() else float("nan")
+    r["rejected_FDE"] = float(fde[rejected].mean()) if rejected.any() else float("nan")
+    return r
+
+
+def binned_ade(scores, ade, edges=np.linspace(0, 1, 11)):
+    """ADE of heads per plausibility bin, with counts (seed Figs. 13/14)."""
+    k = np.clip(np.digitize(scores.ravel(), edges) - 1, 0, len(edges) - 2)
+    a = ade.ravel()
+    return [{"bin": f"{edges[b]:.1f}-{edges[b + 1]:.1f}", "count": int((k == b).sum()),
+             "ADE": float(a[k == b].mean()) if (k == b).any() else float("nan")} for b in range(len(edges) - 1)]
+
+
+@dataclasses.dataclass
+class MetricsConfig:
+    predictions: str = "out/predictions.npz"
+    locoval: str = ""                          # LocoVal checkpoint ('' = no plausibility, no filter)
+    lambdas: tuple = (0.75, 0.8, 0.85)         # lambda_ sweep of the LocoVal filter
+    out: str = "out/metrics.json"
+    seed: int = 0
+
+
+def compute_metrics(cfg):
+    data = check_predictions(read_npz(cfg.predictions), cfg.predictions)
+    pred, gt, obs, fps = data["pred"].astype(np.float64), data["gt"].astype(np.float64), data["obs"], float(data["fps"])
+    _, _, err = displacement(pred, gt)
+    out = {"predictions": cfg.predictions, "samples": int(len(pred)), "heads": int(pred.shape[1]),
+           **trajectory_metrics(pred, gt), "per_step_error": err.mean((0, 1)).tolist()}
+    full_gt = np.concatenate([obs[:, -1:], gt], 1)
+    full_pred = np.concatenate([np.repeat(obs[:, None, -1:], pred.shape[1], 1), pred], 2)
+    prim_gt, prim_pred = motion_primitives(full_gt, fps), motion_primitives(full_pred, fps)
+    out["chi_square"] = {k: chi_square(prim_gt[k], prim_pred[k], b) for k, b in PRIMITIVE_BINS.items()}
+    if cfg.locoval:
+        from common.locoval import inputs_from_predictions, load_locoval
+        model = load_locoval(cfg.locoval)
+        t = lambda a: None if a is None else torch.as_tensor(a, dtype=torch.float32)
+        tau, v, j0 = inputs_from_predictions(t(obs), t(pred), fps, t(data.get("obs_pose")))
+        B, K = pred.shape[:2]
+        with torch.no_grad():
+            s = model(tau.reshape(B * K, 13, 2), v.reshape(B * K, 2) if model.variant != "traj" else None,
+                      None if j0 is None or model.variant != "traj_vel_pose" else j0.reshape(B * K, 24, 3))
+        scores = s.numpy().reshape(B, K)
+        out["plausibility_mean"] = float(scores.mean())
+        out["ade_by_plausibility"] = binned_ade(scores, displacement(pred, gt)[0])
+        out["filter"] = [filter_report(pred, gt, scores, lam) for lam in cfg.lambdas]
+    return out
+
+
 @dataclasses.dataclass
 class ScoreConfig:
     checkpoint: str = "checkpoints/locoval_traj_vel.pt"
@@ -263,7 +400,8 @@ def summary(out):
 # ---------------------------------------------------------------- main
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
-    subs = {"cases": CasesConfig, "locomotion": LocomotionConfig, "score": ScoreConfig}
+    subs = {"cases": CasesConfig, "locomotion": LocomotionConfig, "score": ScoreConfig,
+            "metrics": MetricsConfig}
     if not argv or argv[0] not in subs:
         raise SystemExit(f"usage: python evaluate.py {{{','.join(subs)}}} [--key value ...]\n\n{__doc__}")
     sub, rest = argv[0], argv[1:]
@@ -277,6 +415,17 @@ def main(argv=None):
         speeds = np.array([mean_speed(x) for x in t])
         print(f"evaluate cases: {len(t)} cases ({cfg.source}) -> {cfg.out}; mean speed "
               f"{speeds.mean():.2f} m/s (5-95 %: {np.percentile(speeds, 5):.2f}-{np.percentile(speeds, 95):.2f})")
+        return out
+    if sub == "metrics":
+        out = compute_metrics(cfg)
+        atomic_write_text(cfg.out, json.dumps(out, indent=1))
+        save_config(cfg, cfg.out)
+        print(f"evaluate metrics: {out['samples']} samples x {out['heads']} heads: ADE {out['ADE']:.3f} "
+              f"FDE {out['FDE']:.3f} minADE {out['minADE']:.3f} minFDE {out['minFDE']:.3f}")
+        for r in out.get("filter", []):
+            print(f"  LocoVal filter lambda {r['lambda']:.2f}: ADE {r['ADE']:.3f} FDE {r['FDE']:.3f} "
+                  f"minADE {r['minADE']:.3f} minFDE {r['minFDE']:.3f}; rejected {r['rejected_heads']} heads "
+                  f"(ADE {r['rejected_ADE']:.3f}, FDE {r['rejected_FDE']:.3f})")
         return out
     if sub == "score":
         out = score_cases(cfg)

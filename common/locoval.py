@@ -63,6 +63,29 @@ def canonicalise(tau_f, v_root0=None, j0=None):
     return torch.cat(parts, -1)
 
 
+def inputs_from_predictions(obs, pred, fps, obs_pose=None):
+    """LocoVal inputs for predicted futures, from observed frames only.
+
+    obs (B, To, 2), pred (B, K, T, 2) at `fps`, obs_pose (B, To, 24, 3) or None ->
+    tau_f (B, K, 13, 2): the last observed position, then the prediction at 0.4, ..., 4.8 s
+    (linearly resampled when fps != 2.5; a horizon under 4.8 s is an error), v_root0 (B, K, 2)
+    from the last two observed positions, j0 (B, K, 24, 3) the last observed pose. New tensors:
+    nothing shared is edited in place (the official code corrupts the pose across heads so)."""
+    B, K, T, _ = pred.shape
+    if T / fps < 4.8 - 1e-6:
+        raise ValueError(f"predictions cover {T / fps:.2f} s; the LocoVal needs 4.8 s")
+    start = obs[:, -1]                                               # (B, 2)
+    full = torch.cat([start[:, None, None].expand(B, K, 1, 2), pred], 2)   # (B, K, T + 1, 2)
+    if abs(fps - 2.5) > 1e-9 or T != POINTS - 1:
+        pos = torch.arange(1, POINTS, dtype=pred.dtype) * 0.4 * fps   # sample indices in `full`
+        lo = pos.floor().long().clamp(max=T - 1)
+        a = (pos - lo)[:, None]
+        full = torch.cat([full[:, :, :1], full[:, :, lo] * (1 - a) + full[:, :, lo + 1] * a], 2)
+    v = ((obs[:, -1] - obs[:, -2]) * fps)[:, None].expand(B, K, 2)
+    j0 = None if obs_pose is None else obs_pose[:, -1][:, None].expand(B, K, 24, 3)
+    return full, v, j0
+
+
 class LocoVal(nn.Module):
     def __init__(self, variant, hidden=(256, 256)):
         super().__init__()

@@ -1,0 +1,108 @@
+"""Every metric of evaluate.py against hand-computed cases; the LocoVal filter's fallback and
+counting; bad prediction files."""
+import json
+
+import numpy as np
+import pytest
+import torch
+
+import evaluate
+from common.io import DataError, atomic_save_npz
+from common.locoval import LocoVal
+
+
+def _case():
+    gt = np.array([[[1.0, 0.0], [2.0, 0.0]]])                     # (1, T=2, 2)
+    pred = np.array([[[[1.0, 1.0], [2.0, 1.0]],                   # head 0: 1 m off everywhere
+                      [[1.0, 0.0], [2.0, 3.0]]]])                 # head 1: exact, then 3 m off
+    return pred, gt
+
+
+def test_displacement_and_trajectory_metrics():
+    pred, gt = _case()
+    ade, fde, err = evaluate.displacement(pred, gt)
+    assert np.allclose(ade, [[1.0, 1.5]]) and np.allclose(fde, [[1.0, 3.0]])
+    m = evaluate.trajectory_metrics(pred, gt)
+    assert m == pytest.approx({"ADE": 1.25, "FDE": 2.0, "minADE": 1.0, "minFDE": 1.0})
+    m = evaluate.trajectory_metrics(pred, gt, keep=np.array([[False, True]]))
+    assert m == pytest.approx({"ADE": 1.5, "FDE": 3.0, "minADE": 1.5, "minFDE": 3.0})
+    assert np.allclose(err.mean((0, 1)), [0.5, 2.0])               # per-step error
+
+
+def test_motion_primitives():
+    line = np.stack([np.arange(5) * 0.4, np.zeros(5)], -1)         # 1 m/s at 2.5 fps
+    p = evaluate.motion_primitives(line, 2.5)
+    assert np.allclose(p["speed"], 1.0) and np.allclose(p["acceleration"], 0) and np.allclose(p["heading_rate"], 0)
+    # heading 170 deg then -170 deg: a change of +20 deg, not -340 deg
+    a, b = np.deg2rad(170), np.deg2rad(-170)
+    turn = np.array([[0, 0], [np.cos(a), np.sin(a)], [np.cos(a) + np.cos(b), np.sin(a) + np.sin(b)]])
+    assert np.allclose(evaluate.motion_primitives(turn, 2.5)["heading_rate"], np.deg2rad(20) * 2.5)
+    speedup = np.stack([np.array([0.0, 0.4, 1.2]), np.zeros(3)], -1)   # 1 then 2 m/s
+    assert np.allclose(evaluate.motion_primitives(speedup, 2.5)["acceleration"], 2.5)
+
+
+def test_chi_square():
+    bins = np.array([0.0, 1.0, 2.0])
+    assert evaluate.chi_square(np.array([0.5, 1.5]), np.array([1.5, 0.5]), bins) == 0.0
+    assert evaluate.chi_square(np.array([0.5]), np.array([1.5]), bins) == pytest.approx(1.0)
+    # p = (0.5, 0.5), q = (1, 0): 0.5 * (0.25 / 1.5 + 0.25 / 0.5) = 1/3
+    assert evaluate.chi_square(np.array([0.5, 1.5]), np.array([0.5, 0.2]), bins) == pytest.approx(1 / 3)
+
+
+def test_filter_fallback_and_counting():
+    pred = np.zeros((2, 3, 2, 2)); gt = np.zeros((2, 2, 2))
+    pred[:, 0] += 1.0; pred[:, 1] += 2.0; pred[:, 2] += 3.0        # head errors sqrt(2) * (1, 2, 3)
+    scores = np.array([[0.9, 0.2, 0.8],                            # keeps heads 0 and 2
+                       [0.1, 0.3, 0.2]])                           # none passes: fallback head 1
+    keep, fallback = evaluate.locoval_filter(scores, 0.75)
+    assert keep.tolist() == [[True, False, True], [False, True, False]] and fallback.tolist() == [False, True]
+    r = evaluate.filter_report(pred, gt, scores, 0.75)
+    s2 = np.sqrt(2)
+    assert r["ADE"] == pytest.approx(((1 + 3) / 2 * s2 + 2 * s2) / 2)
+    assert r["minADE"] == pytest.approx((1 * s2 + 2 * s2) / 2)
+    assert r["rejected_heads"] == 3 and r["fallback_samples"] == 1  # the fallback is not rejected
+    assert r["rejected_ADE"] == pytest.approx((2 + 1 + 3) * s2 / 3)
+
+
+def test_binned_ade_counts():
+    b = evaluate.binned_ade(np.array([[0.05, 0.95, 0.97]]), np.array([[1.0, 2.0, 4.0]]))
+    assert b[0] == {"bin": "0.0-0.1", "count": 1, "ADE": 1.0}
+    assert b[-1]["count"] == 2 and b[-1]["ADE"] == 3.0 and sum(x["count"] for x in b) == 3
+
+
+def _predictions(n=4, k=3):
+    rng = np.random.default_rng(0)
+    obs = np.cumsum(np.full((n, 9, 2), 0.4), 1)
+    gt = obs[:, -1:] + np.cumsum(np.full((n, 12, 2), 0.4), 1)
+    pred = gt[:, None] + rng.normal(0, 0.3, (n, k, 12, 2))
+    return {"pred": pred, "gt": gt, "obs": obs, "fps": np.float64(2.5), "ids": np.arange(n)}
+
+
+def test_metrics_command_with_a_locoval(tmp_path):
+    path = tmp_path / "p.npz"
+    atomic_save_npz(path, **_predictions())
+    lv = tmp_path / "lv.pt"
+    torch.save({"kind": "locoval", "variant": "traj_vel", "hidden": [256, 256], "model": LocoVal("traj_vel").state_dict()}, lv)
+    out = evaluate.main(["metrics", "--predictions", str(path), "--locoval", str(lv), "--out", str(tmp_path / "m.json")])
+    assert set(out["chi_square"]) == {"speed", "acceleration", "heading_rate"}
+    assert len(out["filter"]) == 3 and len(out["per_step_error"]) == 12
+    assert json.load(open(tmp_path / "m.json"))["ADE"] == pytest.approx(out["ADE"])
+
+
+@pytest.mark.parametrize("case,msg", [("missing", "missing key"), ("shape", "expected \\(N, K, T, 2\\)"),
+                                      ("nan", "NaN"), ("gt", "'gt' has shape")])
+def test_bad_predictions(tmp_path, case, msg):
+    d = _predictions()
+    if case == "missing":
+        del d["gt"]
+    if case == "shape":
+        d["pred"] = d["pred"][:, 0]
+    if case == "nan":
+        d["pred"][0, 0, 3, 1] = np.nan
+    if case == "gt":
+        d["gt"] = d["gt"][:, :5]
+    path = tmp_path / "p.npz"
+    atomic_save_npz(path, **d)
+    with pytest.raises(DataError, match=msg) as e:
+        evaluate.main(["metrics", "--predictions", str(path), "--out", str(tmp_path / "m.json")])
+    assert "p.npz" in str(e.value)
