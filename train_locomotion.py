@@ -57,7 +57,8 @@ class Config:
     target_kl: float = 0.02          # stop the actor's epochs of an iteration past this KL
     epochs: int = 4
     minibatch: int = 512
-    actor_lr: float = 2e-5           # seed
+    actor_lr: float = 2e-5           # seed; pretrained layers (1e-6 keeps KL < target_kl here)
+    task_lr: float = 3e-5            # the new task-input weights (start at zero)
     critic_lr: float = 1e-3
     noise_start: float = 0.01        # exploration std in normalised action units (0.03 already
                                      # makes the shipped walk fall within ~1.5 s)
@@ -163,11 +164,9 @@ def warm_start(policy, prefix):
         policy.s_mean.copy_(g("resource/s_norm/mean")); policy.s_std.copy_(g("resource/s_norm/std"))
         policy.a_mean.copy_(g("resource/a_norm/mean")); policy.a_std.copy_(g("resource/a_norm/std"))
         layers = [m for m in policy.actor if isinstance(m, torch.nn.Linear)]
-        w0 = g("main/actor/0/dense/kernel").T                     # (1024, 197)
-        layers[0].weight.zero_(); layers[0].weight[:, :w0.shape[1]] = w0
-        layers[0].bias.copy_(g("main/actor/0/dense/bias"))
-        for layer, name in ((layers[1], "main/actor/1/dense"), (layers[2], "main/actor/dense")):
+        for layer, name in zip(layers, ("main/actor/0/dense", "main/actor/1/dense", "main/actor/dense")):
             layer.weight.copy_(g(name + "/kernel").T); layer.bias.copy_(g(name + "/bias"))
+        policy.task_in.weight.zero_()
 
 
 def pretrained_prefix(cfg):
@@ -284,7 +283,8 @@ def main(argv=None):
     policy = LocomotionPolicy()
     if cfg.warm_start:
         warm_start(policy, pretrained_prefix(cfg))
-    actor_opt = torch.optim.Adam(policy.actor.parameters(), lr=cfg.actor_lr)
+    actor_opt = torch.optim.Adam([{"params": policy.actor.parameters(), "lr": cfg.actor_lr},
+                                  {"params": policy.task_in.parameters(), "lr": cfg.task_lr}])
     critic_opt = torch.optim.Adam(policy.critic.parameters(), lr=cfg.critic_lr)
     start, samples, wall0 = 0, 0, 0.0
     log_path = cfg.out + ".csv"

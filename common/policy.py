@@ -1,11 +1,11 @@
 """The locomotion policy: DeepMimic's actor (197 -> 1024 -> 512 -> 36) with 26 task inputs added,
 and a critic. Shared by train_locomotion.py (training) and evaluate.py (frozen rollouts).
 
-    a = a_mean + a_std * (W3 relu(W2 relu(W1 [norm(s), norm(task)])) + eps),  eps ~ N(0, noise^2)
+    a = a_mean + a_std * (W3 relu(W2 relu(W1 norm(s) + W_task norm(task))) + eps),  eps ~ N(0, noise^2)
 
 The state normaliser and the action normaliser are DeepMimic's (fixed); the task normaliser is a
-running mean/std. With the warm start, W1's task columns start at zero, so the initial policy is the
-pretrained walk whatever the task input.
+running mean/std. With the warm start, W_task starts at zero, so the initial policy is the
+pretrained walk whatever the task input; W_task (`task_in`) may learn faster than the rest.
 """
 import torch
 from torch import nn
@@ -48,19 +48,20 @@ class LocomotionPolicy(nn.Module):
         self.register_buffer("noise", torch.tensor(0.05))       # exploration std, normalised units
         self.task_norm = RunningNorm(TASK_SIZE)
         self.critic_norm = RunningNorm(STATE_SIZE + TASK_SIZE)
-        sizes = [STATE_SIZE + TASK_SIZE, *hidden]
+        # first layer split in two: DeepMimic's state weights and the new task weights, so that
+        # the two can learn at different rates
+        self.task_in = nn.Linear(TASK_SIZE, hidden[0], bias=False)
+        sizes = [STATE_SIZE, *hidden]
         self.actor = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(sizes, sizes[1:])], []),
                                    nn.Linear(sizes[-1], ACTION_SIZE))
         csizes = [STATE_SIZE + TASK_SIZE, *critic_hidden]
         self.critic = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(csizes, csizes[1:])], []),
                                     nn.Linear(csizes[-1], 1))
 
-    def features(self, obs):                        # (B, 223) -> (B, 223) normalised
-        s, task = obs[:, :STATE_SIZE], obs[:, STATE_SIZE:]
-        return torch.cat([(s - self.s_mean) / self.s_std, self.task_norm(task)], -1)
-
-    def mean_norm_action(self, obs):                # normalised action mean (B, 36)
-        return self.actor(self.features(obs))
+    def mean_norm_action(self, obs):                # (B, 223) -> normalised action mean (B, 36)
+        s = (obs[:, :STATE_SIZE] - self.s_mean) / self.s_std
+        h = self.actor[1](self.actor[0](s) + self.task_in(self.task_norm(obs[:, STATE_SIZE:])))
+        return self.actor[2:](h)
 
     def value(self, obs):                           # (B,)
         return self.critic(self.critic_norm(obs))[:, 0]
