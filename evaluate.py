@@ -221,13 +221,15 @@ def film(cfg, path, frames=6):
             shots.append((k, np.reshape(img, (240, 240, 4))[..., :3]))
     r = rollout(env, policy, state, cases["trajectory"][i], record)
     env.close()
-    fig, axes = plt.subplots(1, len(shots) + 1, figsize=(2.6 * (len(shots) + 1), 3))
+    fig, axes = plt.subplots(1, len(shots) + 1, figsize=(2.6 * len(shots) + 4, 3.2),
+                             gridspec_kw={"width_ratios": [1] * len(shots) + [1.6]})
     for ax, (k, img) in zip(axes, shots):
         ax.imshow(img); ax.set_title(f"t = {(k + 1) / 30:.1f} s", fontsize=9); ax.axis("off")
     ax = axes[-1]
     ax.plot(*cases["trajectory"][i].T, "o-", c="tab:blue", ms=3, label="target")
     ax.plot(*np.array(path_xy).T, c="tab:red", label="humanoid root")
-    ax.set_aspect("equal"); ax.legend(fontsize=7); ax.set_title("top view [m]", fontsize=9)
+    ax.set_aspect("equal", adjustable="datalim"); ax.legend(fontsize=7, loc="best")
+    ax.set_title("top view [m]", fontsize=9)
     fig.suptitle(f"case {i}: fell={r['fell']}, mean error {r['mean_error']:.2f} m, "
                  f"plausibility {r['plausibility']:.2f}", fontsize=10)
     fig.tight_layout()

@@ -295,6 +295,9 @@ def main(argv=None):
             raise DataError(f"{resume_path}: not a resumable locomotion checkpoint (no optimiser state)")
         policy.load_state_dict(ck["policy"])
         actor_opt.load_state_dict(ck["actor_opt"]); critic_opt.load_state_dict(ck["critic_opt"])
+        for group, lr in zip(actor_opt.param_groups + critic_opt.param_groups,
+                             (cfg.actor_lr, cfg.task_lr, cfg.critic_lr)):
+            group["lr"] = lr                     # the learning rates are the config's, not the file's
         start, samples, wall0 = ck["iteration"], ck["samples"], ck["wall_s"]
         print(f"train_locomotion: resuming {resume_path} at iteration {start}")
     elif os.path.exists(log_path):
