@@ -244,7 +244,7 @@ def check_predictions(data, path):
     missing = [k for k in ("pred", "gt", "obs", "fps") if k not in data]
     if missing:
         raise DataError(f"{path}: missing key(s) {missing}; found {sorted(data)}")
-    pred, gt, obs = data["pred"], data["gt"], data["obs"]
+    pred, obs = data["pred"], data["obs"]
     if pred.ndim != 4 or pred.shape[-1] != 2 or len(pred) == 0:
         raise DataError(f"{path}: 'pred' has shape {pred.shape}, expected (N, K, T, 2)")
     n, _, T, _ = pred.shape

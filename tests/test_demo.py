@@ -3,7 +3,6 @@ import os
 import sys
 
 import numpy as np
-import pytest
 
 import convert_poses
 import filter_poses
