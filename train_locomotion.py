@@ -37,7 +37,7 @@ from tqdm import tqdm
 from common.config import load_config, save_config
 from common.humanoid import CLIPS, HumanoidEnv, InitialStates, RewardConfig, heading_yup, place
 from common.io import DataError, atomic_torch_save, load_torch, seed_everything
-from common.policy import LocomotionPolicy
+from common.policy import LocomotionPolicy, load_policy
 from common.schema import load
 from common.trajectories import GeneratorConfig, generate
 from common.windows import real_futures
@@ -66,6 +66,7 @@ class Config:
     noise_anneal_iters: int = 200
     critic_warmup: int = 3
     warm_start: bool = True          # False: train from scratch
+    init_from: str = ""              # start from this locomotion checkpoint's policy (fresh optimisers)
     pretrained: str = "data/policies/humanoid3d/humanoid3d_walk.ckpt"   # in pybullet_data
     heading_noise_deg: float = 30.0
     init_clips: tuple = tuple(CLIPS)  # clips h0 is drawn from (all phases)
@@ -283,6 +284,8 @@ def main(argv=None):
     policy = LocomotionPolicy()
     if cfg.warm_start:
         warm_start(policy, pretrained_prefix(cfg))
+    if cfg.init_from:
+        policy.load_state_dict(load_policy(cfg.init_from)[0].state_dict())
     actor_opt = torch.optim.Adam([{"params": policy.actor.parameters(), "lr": cfg.actor_lr},
                                   {"params": policy.task_in.parameters(), "lr": cfg.task_lr}])
     critic_opt = torch.optim.Adam(policy.critic.parameters(), lr=cfg.critic_lr)

@@ -188,3 +188,14 @@ def test_episodes_from_real_paths_and_converted_poses(tmp_path, chdir_repo):
     state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), paths, pose)
     lengths = np.linalg.norm(np.diff(traj, axis=0), axis=-1)
     assert any(np.allclose(lengths, np.linalg.norm(np.diff(p, axis=0), axis=-1)) for p in paths)
+
+
+def test_init_from_starts_from_a_checkpoint(tmp_path):
+    src, dst = str(tmp_path / "a.pt"), str(tmp_path / "b.pt")
+    base = ["--workers", "1", "--steps-per-worker", "32", "--minibatch", "32", "--epochs", "1"]
+    train_locomotion.main(base + ["--out", src, "--iterations", "1", "--critic-warmup", "0", "--actor-lr", "1e-3"])
+    train_locomotion.main(base + ["--out", dst, "--iterations", "1", "--init-from", src, "--critic-warmup", "5"])
+    a, _ = load_policy(src)
+    b, _ = load_policy(dst)
+    assert all(torch.equal(x, y) for x, y in zip(a.actor.parameters(), b.actor.parameters()))
+    assert torch.equal(a.task_in.weight, b.task_in.weight)
