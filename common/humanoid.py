@@ -47,6 +47,7 @@ _COLS = np.cumsum([0] + DOFS[:-1])                      # first action column of
 SPHERICAL_COLS = np.array([np.arange(_COLS[k], _COLS[k] + 4) for k in SPHERICAL])
 REVOLUTE_COLS = [int(_COLS[k]) for k in REVOLUTE]
 _GAINS = tuple(np.asarray(x, float) for x in (KP, KD, MAX_FORCE))
+_ALL_LINKS = list(range(15))
 FEET = {PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")}
 SIM_HZ, CONTROL_HZ = 240, 30
 SUBSTEPS = SIM_HZ // CONTROL_HZ
@@ -80,11 +81,6 @@ def qrot(q, v):
     """Rotate vectors v (..., 3) by quaternions q (..., 4)."""
     qv = np.concatenate([np.asarray(v, float), np.zeros(np.shape(v)[:-1] + (1,))], -1)
     return qmul(qmul(q, qv), qconj(q))[..., :3]
-
-
-def qangle(q):
-    """Rotation angle of quaternions (..., 4) in [0, pi]."""
-    return 2 * np.arccos(np.clip(np.abs(np.asarray(q)[..., 3]), 0, 1))
 
 
 def qlog(q):
@@ -317,10 +313,10 @@ class HumanoidEnv:
         h = heading_yup(orn)
         c, s = math.cos(h), math.sin(h)
         rot = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])   # rotation by -heading about y
-        links = pb.getLinkStates(self.body, list(range(15)), computeLinkVelocity=1,
+        links = pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
                                  computeForwardKinematics=1, **kw)
-        lpos = np.array([l[0] for l in links]); lorn = np.array([l[1] for l in links])
-        lvel = np.array([l[6] for l in links]); lang = np.array([l[7] for l in links])
+        ls = np.array([l[0] + l[1] + l[6] + l[7] for l in links])       # (15, 13)
+        lpos, lorn, lvel, lang = ls[:, :3], ls[:, 3:7], ls[:, 7:10], ls[:, 10:]
         origin = np.array([pos[0], 0.0, pos[2]])
         root_rel = rot @ (pos - origin)
         p = (lpos - origin) @ rot.T - root_rel
@@ -380,13 +376,13 @@ class HumanoidEnv:
     def _reward(self, d, targets):
         cfg = self.reward_cfg
         states = self.pb.getJointStatesMultiDof(self.body, JOINT_IDS, physicsClientId=self.cid)
-        q = np.array([states[k][0] for k in SPHERICAL])                     # (8, 4)
-        w = np.array([states[k][1] for k in SPHERICAL])                     # (8, 3)
-        a = np.array([states[k][0][0] for k in REVOLUTE])                   # (4,)
-        wa = np.array([states[k][1][0] for k in REVOLUTE])
+        sph = np.array([states[k][0] + states[k][1] for k in SPHERICAL])    # (8, 7)
+        rev = np.array([states[k][0] + states[k][1] for k in REVOLUTE])     # (4, 2)
+        q, w, a, wa = sph[:, :4], sph[:, 4:], rev[:, 0], rev[:, 1]
         i = int(self.phase() * 240) % 240
-        err = (STYLE_W[SPHERICAL] * qangle(qmul(qconj(q), self.ref_quat[i])) ** 2).sum() \
-            + (STYLE_W[REVOLUTE] * (a - self.ref_angle[i]) ** 2).sum()
+        # angle of q^-1 r = 2 acos |q . r|
+        ang = 2 * np.arccos(np.clip(np.abs((q * self.ref_quat[i]).sum(-1)), 0, 1))
+        err = (STYLE_W[SPHERICAL] * ang ** 2).sum() + (STYLE_W[REVOLUTE] * (a - self.ref_angle[i]) ** 2).sum()
         tq = np.array([targets[k] for k in SPHERICAL]); ta = np.array([targets[k][0] for k in REVOLUTE])
         kp, kd, mf = _GAINS
         tau = np.clip(kp[SPHERICAL, None] * qlog(qmul(qconj(q), tq)) - kd[SPHERICAL, None] * w,
