@@ -1,4 +1,4 @@
-out: checkpoints/locomotion.pt
+out: /tmp/p2/locomotion.pt
 seed: 0
 iterations: 3000
 workers: 0
@@ -11,13 +11,14 @@ target_kl: 0.02
 epochs: 4
 minibatch: 512
 actor_lr: 1.0e-06
-task_lr: 3.0e-05
+task_lr: 0.0001
 critic_lr: 0.001
-noise_start: 0.01
+noise_start: 0.005
 noise_end: 0.005
 noise_anneal_iters: 200
-critic_warmup: 3
+critic_warmup: 5
 warm_start: true
+init_from: checkpoints/locomotion.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
 heading_noise_deg: 30.0
 init_clips:
