@@ -35,7 +35,7 @@ from tqdm import tqdm
 
 from common.config import load_config, save_config
 from common.io import DataError, atomic_save_npz, atomic_write_text, read_npz, seed_everything
-from common.humanoid import InitialStates
+from common.humanoid import CONTROL_HZ, HumanoidEnv, InitialStates
 from common.trajectories import FPS, POINTS, GeneratorConfig, generate, heading_change, mean_speed
 
 HORIZON = (POINTS - 1) / FPS            # 4.8 s
@@ -88,8 +88,7 @@ def build_cases(cfg):
         vel = (traj[:, 1] - traj[:, 0]) * FPS
         out = {"trajectory": traj, "velocity": vel}
     elif cfg.source in ("eth_ucy", "tracks"):
-        from common.readers import read_eth_ucy
-        from common.schema import load
+        from common.readers import read_eth_ucy, read_source
         from common.windows import build_windows
         parts = []
         if cfg.source == "eth_ucy":
@@ -101,8 +100,7 @@ def build_cases(cfg):
                     keep = np.sort(rng.choice(keep, cfg.max_per_scene, replace=False))
                 parts.append({k: w[k][keep] for k in ("obs", "pred", "scene")})
         else:
-            data = load(cfg.data, "poses") if "pose" in read_npz(cfg.data) else load(cfg.data, "tracks")
-            w = build_windows(data, 9, 12, FPS, split=cfg.split, path=cfg.data)
+            w = build_windows(read_source(cfg.data), 9, 12, FPS, split=cfg.split, path=cfg.data)
             parts.append({k: w[k] for k in ("obs", "pred", "scene", "obs_pose", "obs_pose_valid") if k in w})
         cat = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
         traj = np.concatenate([cat["obs"][:, -1:], cat["pred"]], 1).astype(np.float64)
@@ -130,7 +128,6 @@ class LocomotionConfig:
 
 def rollout(env, policy, state, traj, record=None):
     """One deterministic 4.8 s rollout -> metrics dict (and root path / frames when recording)."""
-    from common.humanoid import CONTROL_HZ
     steps = int(round(HORIZON * CONTROL_HZ))
     obs = env.reset(state, traj, FPS)
     dists, fell = [], False
@@ -154,7 +151,6 @@ _worker = {}
 
 
 def _init_worker(checkpoint):
-    from common.humanoid import HumanoidEnv
     from common.policy import load_policy
     torch.set_num_threads(1)
     _worker["policy"], _ = load_policy(checkpoint)
@@ -162,29 +158,29 @@ def _init_worker(checkpoint):
     _worker["env"] = HumanoidEnv(library=_worker["states"].lib)
 
 
+def case_state(states, traj, vel, pose, i, seed):
+    """h0 of case i (its random walk-clip phase drawn from (seed, i))."""
+    return states.for_case(traj[i], None if vel is None else vel[i], None if pose is None else pose[i],
+                           np.random.default_rng([seed, int(i)]))
+
+
 def _run_chunk(args):
     idx, traj, vel, pose, seed = args
-    out = []
-    for k, i in enumerate(idx):
-        rng = np.random.default_rng([seed, int(i)])
-        state = _worker["states"].for_case(traj[k], None if vel is None else vel[k],
-                                           None if pose is None else pose[k], rng)
-        out.append((int(i), rollout(_worker["env"], _worker["policy"], state, traj[k])))
-    return out
+    return [(int(i), rollout(_worker["env"], _worker["policy"],
+                             case_state(_worker["states"], traj, vel, pose, i, seed), traj[i]))
+            for i in idx]
 
 
-def evaluate_locomotion(cfg):
+def rollout_cases(checkpoint, traj, vel=None, pose=None, workers=0, seed=0):
+    """Roll the frozen policy out on every case (arrays of a case file) in worker processes."""
     from common.policy import load_policy
-    load_policy(cfg.checkpoint)                       # fail early, with a clear message
-    cases = check_cases(read_npz(cfg.cases), cfg.cases)
-    traj, vel, pose = cases["trajectory"], cases.get("velocity"), cases.get("pose")
+    load_policy(checkpoint)                           # fail early, with a clear message
     n = len(traj)
     chunks = [np.arange(a, min(a + 8, n)) for a in range(0, n, 8)]
-    jobs = [(c, traj[c], None if vel is None else vel[c], None if pose is None else pose[c], cfg.seed)
-            for c in chunks]
     results = [None] * n
-    workers = min(cfg.workers or os.cpu_count(), len(chunks))
-    with mp.get_context("fork").Pool(workers, _init_worker, (cfg.checkpoint,)) as pool:
+    with mp.get_context("fork").Pool(min(workers or os.cpu_count(), len(chunks)), _init_worker,
+                                     (checkpoint,)) as pool:
+        jobs = [(c, traj, vel, pose, seed) for c in chunks]
         for chunk in tqdm(pool.imap_unordered(_run_chunk, jobs), total=len(jobs), desc="rollouts"):
             for i, r in chunk:
                 results[i] = r
@@ -193,22 +189,27 @@ def evaluate_locomotion(cfg):
     return out
 
 
+def evaluate_locomotion(cfg):
+    cases = check_cases(read_npz(cfg.cases), cfg.cases)
+    return rollout_cases(cfg.checkpoint, cases["trajectory"], cases.get("velocity"), cases.get("pose"),
+                         cfg.workers, cfg.seed)
+
+
 def film(cfg, path, frames=6):
     """Render case `cfg.film` with PyBullet's TinyRenderer to a PNG filmstrip."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from common.humanoid import HumanoidEnv
     from common.policy import load_policy
     policy, _ = load_policy(cfg.checkpoint)
     cases = check_cases(read_npz(cfg.cases), cfg.cases)
     i = cfg.film
     states = InitialStates()
     env = HumanoidEnv(library=states.lib)
-    state = states.for_case(cases["trajectory"][i], cases["velocity"][i] if "velocity" in cases else None,
-                            cases["pose"][i] if "pose" in cases else None, np.random.default_rng([cfg.seed, i]))
+    traj = cases["trajectory"]
+    state = case_state(states, traj, cases.get("velocity"), cases.get("pose"), i, cfg.seed)
     shots, path_xy = [], []
-    at = set(np.linspace(0, 143, frames).astype(int))
+    at = set(np.linspace(0, round(HORIZON * CONTROL_HZ) - 1, frames).astype(int))
 
     def record(e, k):
         path_xy.append(e.root_xy())
@@ -219,14 +220,14 @@ def film(cfg, path, frames=6):
             img = e.pb.getCameraImage(240, 240, view, proj, renderer=e.pb.ER_TINY_RENDERER,
                                       physicsClientId=e.cid)[2]
             shots.append((k, np.reshape(img, (240, 240, 4))[..., :3]))
-    r = rollout(env, policy, state, cases["trajectory"][i], record)
+    r = rollout(env, policy, state, traj[i], record)
     env.close()
     fig, axes = plt.subplots(1, len(shots) + 1, figsize=(2.6 * len(shots) + 4, 3.2),
                              gridspec_kw={"width_ratios": [1] * len(shots) + [1.6]})
     for ax, (k, img) in zip(axes, shots):
-        ax.imshow(img); ax.set_title(f"t = {(k + 1) / 30:.1f} s", fontsize=9); ax.axis("off")
+        ax.imshow(img); ax.set_title(f"t = {(k + 1) / CONTROL_HZ:.1f} s", fontsize=9); ax.axis("off")
     ax = axes[-1]
-    ax.plot(*cases["trajectory"][i].T, "o-", c="tab:blue", ms=3, label="target")
+    ax.plot(*traj[i].T, "o-", c="tab:blue", ms=3, label="target")
     ax.plot(*np.array(path_xy).T, c="tab:red", label="humanoid root")
     ax.set_aspect("equal", adjustable="datalim"); ax.legend(fontsize=7, loc="best")
     ax.set_title("top view [m]", fontsize=9)

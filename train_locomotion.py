@@ -35,11 +35,12 @@ import torch
 from tqdm import tqdm
 
 from common.config import load_config, save_config
-from common.humanoid import CLIPS, HumanoidEnv, InitialStates, RewardConfig, heading_yup, place
+from common.humanoid import (CLIPS, STATE_SIZE, HumanoidEnv, InitialStates, RewardConfig, heading_yup,
+                             place)
 from common.io import DataError, atomic_torch_save, load_torch, seed_everything
 from common.policy import LocomotionPolicy, load_policy
 from common.schema import load
-from common.trajectories import GeneratorConfig, generate
+from common.trajectories import FPS, GeneratorConfig, generate, rotate_xy
 from common.windows import real_futures
 
 
@@ -180,7 +181,7 @@ def load_sources(cfg):
     """Real train-split futures (K, 13, 2) and converted poses (M, 24, 3) when configured."""
     paths = poses = None
     if cfg.real_paths:
-        paths = real_futures(cfg.real_paths, int(round(cfg.horizon * 2.5)) + 1)
+        paths = real_futures(cfg.real_paths, int(round(cfg.horizon * FPS)) + 1)
     if cfg.init_poses:
         data = load(cfg.init_poses, "poses")
         poses = data["pose"][data["pose_valid"]].astype(np.float64)
@@ -204,12 +205,10 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
     if paths is not None and rng.uniform() < cfg.p_real_paths:
         p = paths[rng.integers(len(paths))]
         step = p[min(2, len(p) - 1)] - p[0]
-        turn = heading - (np.arctan2(step[1], step[0]) if np.linalg.norm(step) > 1e-3 else 0.0)
-        c, s = np.cos(turn), np.sin(turn)
-        traj = p @ np.array([[c, s], [-s, c]])
+        traj = rotate_xy(p, heading - (np.arctan2(step[1], step[0]) if np.linalg.norm(step) > 1e-3 else 0.0))
     else:
-        traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=int(round(cfg.horizon * 2.5)) + 1)
-    return place(state, traj[0], heading_yup(state.base_orn), velocity=(traj[1] - traj[0]) * 2.5), traj
+        traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=int(round(cfg.horizon * FPS)) + 1)
+    return place(state, traj[0], heading_yup(state.base_orn), velocity=(traj[1] - traj[0]) * FPS), traj
 
 
 def worker(conn, cfg, parent):
@@ -235,7 +234,7 @@ def worker(conn, cfg, parent):
         gen = torch.Generator().manual_seed(seed)
         obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths, poses))
         buf = {k: [] for k in ("obs", "z", "logp", "reward", "terminal", "truncated", "next_obs")}
-        episodes, ep_ret, ep_err, ret, errs = [], [], [], 0.0, []
+        episodes, ret, errs = [], 0.0, []          # (length s, fell, return, mean error) each
         for k in range(n):
             with torch.no_grad():
                 a, z, logp = policy.act(torch.from_numpy(obs)[None], generator=gen)
@@ -247,13 +246,13 @@ def worker(conn, cfg, parent):
                            ("next_obs", next_obs)):
                 buf[key].append(v)
             if end:
-                episodes.append((env.t, info["fell"])); ep_ret.append(ret); ep_err.append(np.mean(errs))
+                episodes.append((env.t, info["fell"], ret, np.mean(errs)))
                 ret, errs = 0.0, []
                 obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths, poses))
             else:
                 obs = next_obs
         batch = {k: np.asarray(v, np.float32) for k, v in buf.items()}
-        batch["episodes"] = np.array([(l, f, r_, e) for (l, f), r_, e in zip(episodes, ep_ret, ep_err)], np.float64).reshape(-1, 4)
+        batch["episodes"] = np.array(episodes, np.float64).reshape(-1, 4)
         conn.send(batch)
     env.close()
 
@@ -366,7 +365,7 @@ def main(argv=None):
                     clipped.append(((ratio - 1).abs() > cfg.clip).float().mean().item())
 
             # normalisers move after the update: during it, log-probs must be the rollout's
-            policy.task_norm.update(obs[:, -26:]); policy.critic_norm.update(obs)
+            policy.task_norm.update(obs[:, STATE_SIZE:]); policy.critic_norm.update(obs)
             samples += len(obs)
             eps = np.concatenate([b["episodes"] for b in batches])
             wall = wall0 + time.time() - t_start
@@ -393,8 +392,8 @@ def main(argv=None):
             conn.send(None)
         for p in procs:
             p.join(timeout=10)
-    save_checkpoints(cfg, policy, actor_opt, critic_opt, max(start, cfg.iterations), samples,
-                     wall0 + time.time() - t_start)
+    if start >= cfg.iterations:            # nothing to train: still write <out> and <out>.resume.pt
+        save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0)
     return policy
 
 

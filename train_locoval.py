@@ -36,7 +36,8 @@ from common.locoval import VARIANTS, LocoVal
 from common.policy import load_policy
 from common.schema import load
 from common.skeletons import heading_aligned
-from common.trajectories import FPS, POINTS, GeneratorConfig, generate
+from common.kinematics import axis_rotation
+from common.trajectories import FPS, POINTS, GeneratorConfig, generate, rotate_xy
 from common.windows import real_futures
 
 
@@ -66,12 +67,6 @@ class Config:
 
 
 # ---------------------------------------------------------------- pairs
-def _rot(xy, yaw):
-    """Rotate row vectors (..., 2) by +yaw."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    return xy @ np.array([[c, s], [-s, c]])
-
-
 def sample_pairs(n, rng, cfg, states, real=None, poses=None):
     """n unlabelled pairs: tau_f (n, 13, 2), v_root0 (n, 2), j0 (n, 24, 3), source (n,)."""
     gen = GeneratorConfig()
@@ -88,16 +83,15 @@ def sample_pairs(n, rng, cfg, states, real=None, poses=None):
             a = rng.uniform(-np.pi / 4, np.pi / 4)
             v = rng.uniform(0, 3) * np.array([np.cos(a), np.sin(a)])
         if real is not None and rng.uniform() < cfg.p_real:
-            tr, src = _rot(real[rng.integers(len(real))], rng.uniform(-np.pi, np.pi)), "real"
+            tr, src = rotate_xy(real[rng.integers(len(real))], rng.uniform(-np.pi, np.pi)), "real"
         elif rng.uniform() < cfg.p_unaligned:
             tr, src = generate(rng, gen), "generator_unaligned"
         else:
             tr, src = generate(rng, gen, v0=np.linalg.norm(v), heading0=np.arctan2(v[1], v[0])), "generator"
         yaw = rng.uniform(-np.pi, np.pi)                            # the whole pair to a random heading
-        c, s = np.cos(yaw), np.sin(yaw)
-        out["traj"].append(_rot(tr, yaw))
-        out["vel"].append(_rot(v[None], yaw)[0])
-        out["pose"].append(j @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]).T)
+        out["traj"].append(rotate_xy(tr, yaw))
+        out["vel"].append(rotate_xy(v, yaw))
+        out["pose"].append(j @ axis_rotation("z", yaw).T)
         out["source"].append(src)
     return (np.array(out["traj"]), np.array(out["vel"]), np.array(out["pose"], np.float32),
             np.array(out["source"]))
@@ -108,16 +102,6 @@ def policy_id(path):
         digest = hashlib.sha256(f.read()).hexdigest()[:16]
     _, ck = load_policy(path)
     return f"{os.path.abspath(path)} sha256:{digest} iteration {ck.get('iteration')}"
-
-
-def label(cfg, name, traj, vel, pose, seed):
-    """Roll the frozen policy out on the pairs (evaluate.py locomotion)."""
-    cases = cfg.cache + f".{name}.cases.npz"
-    atomic_save_npz(cases, trajectory=traj, velocity=vel, pose=pose)
-    out = evaluate.evaluate_locomotion(evaluate.LocomotionConfig(
-        checkpoint=cfg.policy, cases=cases, workers=cfg.workers, film=-1, seed=seed))
-    os.remove(cases)
-    return out
 
 
 def build_cache(cfg):
@@ -141,7 +125,7 @@ def build_cache(cfg):
     for name, n, seed in (("train", cfg.n_pairs, cfg.seed), ("test", cfg.n_test, cfg.seed + 1_000_000)):
         rng = np.random.default_rng(seed)
         traj, vel, pose, source = sample_pairs(n, rng, cfg, states, real, poses)
-        out = label(cfg, name, traj, vel, pose, seed)
+        out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed)   # the labels
         data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose,
                      f"{name}_source": source, **{f"{name}_{k}": v for k, v in out.items()}})
     atomic_save_npz(cfg.cache, **data)

@@ -21,11 +21,14 @@ torques). Episodes end when a body part other than the feet touches the ground (
 training, when the root is more than `max_dist` from the target.
 """
 import dataclasses
-import json
 import math
-import os
 
 import numpy as np
+
+from common.kinematics import axis_rotation, yaw_of
+from common.readers import deepmimic_smpl24, load_deepmimic_frames, shipped_motion
+from common.skeletons import body_forward, heading_aligned
+from common.trajectories import FPS, POINTS
 
 # pybullet link indices of the humanoid loaded with URDF_MAINTAIN_LINK_ORDER (= DeepMimic's order)
 PB_LINKS = ["root", "chest", "neck", "right_hip", "right_knee", "right_ankle", "right_shoulder",
@@ -51,8 +54,8 @@ _ALL_LINKS = list(range(15))
 FEET = {PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")}
 SIM_HZ, CONTROL_HZ = 240, 30
 SUBSTEPS = SIM_HZ // CONTROL_HZ
-TASK_POINTS, TASK_DT = 13, 0.4
-STATE_SIZE, TASK_SIZE = 197, 2 * 13
+TASK_POINTS, TASK_DT = POINTS, 1.0 / FPS       # the case-file horizon: 13 points 0.4 s apart
+STATE_SIZE, TASK_SIZE = 197, 2 * TASK_POINTS
 CLIPS = ["humanoid3d_walk.txt", "humanoid3d_run.txt", "walker/0walk_forward.txt",
          "walker/turn_left0.txt", "walker/turn_left1.txt", "walker/turn_right0.txt",
          "walker/turn_right1.txt"]
@@ -119,13 +122,7 @@ class MotionLibrary:
     """The shipped mocap clips, as states of the humanoid at any time of any clip."""
 
     def __init__(self, clips=CLIPS):
-        import pybullet_data
-        self.clips = {}
-        for name in clips:
-            with open(os.path.join(pybullet_data.getDataPath(), "data", "motions", name)) as f:
-                frames = np.asarray(json.load(f)["Frames"], float)
-            self.clips[name] = frames
-        self.names = list(self.clips)
+        self.clips = {name: load_deepmimic_frames(shipped_motion(name)) for name in clips}
 
     def duration(self, name):
         return float(self.clips[name][:-1, 0].sum())
@@ -169,10 +166,6 @@ class MotionLibrary:
         return State(base, orn / np.linalg.norm(orn), (p1 - p0) / dt,
                      qlog(qmul(o1, qconj(o0))) / dt, rots, vels, phase=tt / cycle)
 
-    def sample(self, rng, names=None):
-        name = names[rng.integers(len(names))] if names else self.names[rng.integers(len(self.names))]
-        return self.state(name, rng.uniform(0, self.duration(name))), name
-
 
 def place(state, xy, yaw, velocity=None):
     """Move a state to ground position xy (world), turn it to heading yaw; optionally replace its
@@ -190,9 +183,6 @@ class InitialStates:
     """Mocap frames of the shipped clips, as humanoid states and as heading-aligned SMPL-24 poses."""
 
     def __init__(self, library=None):
-        from common.kinematics import axis_rotation, yaw_of
-        from common.readers import deepmimic_smpl24
-        from common.skeletons import body_forward, heading_aligned
         self.lib = library or MotionLibrary()
         self.keys, poses, vels = [], [], []
         for name, frames in self.lib.clips.items():
@@ -209,15 +199,13 @@ class InitialStates:
         """h0 for a case: the clip frame nearest to `pose` (else a random frame of `clip`), at
         traj[0], facing along `velocity` (else along the path), root velocity := `velocity`
         (else the path's first step)."""
-        from common.skeletons import heading_aligned
         if pose is not None:
             d = np.linalg.norm(self.poses - heading_aligned(pose[None])[0], axis=-1).mean(-1)
             name, t = self.keys[int(np.argmin(d))]
         else:
             name, t = clip, rng.uniform(0, self.lib.duration(clip))
         step = traj[1] - traj[0]
-        fps = 2.5
-        v = np.asarray(velocity, float) if velocity is not None else step * fps
+        v = np.asarray(velocity, float) if velocity is not None else step * FPS
         direction = v if np.linalg.norm(v) > 0.1 else step
         yaw = float(np.arctan2(direction[1], direction[0])) if np.linalg.norm(direction) > 1e-3 else 0.0
         return place(self.lib.state(name, t), traj[0], yaw, velocity=v)
@@ -274,7 +262,7 @@ class HumanoidEnv:
         self.pb.disconnect(self.cid)
 
     # ------------------------------------------------------------ reset / state
-    def reset(self, state, trajectory, fps=2.5):
+    def reset(self, state, trajectory, fps=FPS):
         """Start from `state` and follow `trajectory` (T, 2) world positions at `fps`, point 0 =
         now. Returns the observation."""
         pb, kw = self.pb, {"physicsClientId": self.cid}
@@ -335,8 +323,9 @@ class HumanoidEnv:
         c, s = math.cos(yaw), math.sin(yaw)
         return np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], -1).ravel()
 
-    def observe(self):
-        pos, orn = self.root()
+    def observe(self, pos=None, orn=None):
+        if pos is None:
+            pos, orn = self.root()
         return np.concatenate([self.deepmimic_state(pos, orn), self.task_obs(pos, orn)]).astype(np.float32)
 
     # ------------------------------------------------------------ step
@@ -370,8 +359,7 @@ class HumanoidEnv:
         fell = self.fallen()
         reward, power = self._reward(d, targets)
         done = fell or (training and d > self.reward_cfg.max_dist)
-        obs = np.concatenate([self.deepmimic_state(pos, orn), self.task_obs(pos, orn)]).astype(np.float32)
-        return obs, reward, done, {"dist": d, "fell": fell, "power": power}
+        return self.observe(pos, orn), reward, done, {"dist": d, "fell": fell, "power": power}
 
     def _reward(self, d, targets):
         cfg = self.reward_cfg

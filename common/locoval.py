@@ -18,9 +18,9 @@ import torch
 from torch import nn
 
 from common.io import DataError, load_torch
+from common.trajectories import POINTS
 
 VARIANTS = ("traj", "traj_vel", "traj_vel_pose")
-POINTS = 13
 LEFT_HIP, RIGHT_HIP, LEFT_SHOULDER, RIGHT_SHOULDER = 1, 2, 16, 17
 
 

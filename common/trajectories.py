@@ -57,6 +57,12 @@ def generate(rng, cfg, v0=None, heading0=None, points=POINTS, fps=FPS):
     return np.array(out)
 
 
+def rotate_xy(xy, yaw):
+    """Rotate ground vectors (..., 2) by +yaw."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return xy @ np.array([[c, s], [-s, c]])
+
+
 def heading_change(traj):
     """Absolute change of the path direction between its first and last 0.8 s [rad]; 0 for
     paths that barely move."""
