@@ -4,6 +4,8 @@
               trajectory generator (speed / turn ranges, x `scale` for impossible paths)
   locomotion  roll the frozen humanoid policy out on every case of a case file
   score       score every case of a case file with a LocoVal checkpoint (train_locoval.py)
+  table       markdown table of metrics JSON files (per scene + mean; with the filter per lambda_)
+  htp         predictions file of a train_htp.py checkpoint on a split of its data
   metrics     ADE/FDE over heads, minADE/minFDE, per-step error, chi-square of motion
               primitives, and with a LocoVal: plausibility, ADE per score bin, the LocoVal filter
               (lambda_ sweep) of a predictions file: pred (N, K, T, 2), gt (N, T, 2),
@@ -28,6 +30,7 @@ import json
 import multiprocessing as mp
 import os
 import sys
+import warnings
 
 import numpy as np
 import torch
@@ -341,33 +344,196 @@ class MetricsConfig:
     predictions: str = "out/predictions.npz"
     locoval: str = ""                          # LocoVal checkpoint ('' = no plausibility, no filter)
     lambdas: tuple = (0.75, 0.8, 0.85)         # lambda_ sweep of the LocoVal filter
+    true_fps: float = 0.0                      # the recording's real frame rate when the file's
+                                               # fps is nominal (ETH/UCY `eth`: 25 / 6; README)
+    figures: str = ""                          # folder for the PNG figures ('' = none)
+    figure_lambda: float = 0.8                 # the filter drawn in the figures
+    samples: int = 6                           # samples drawn in <figures>/samples.png
     out: str = "out/metrics.json"
     seed: int = 0
 
 
 def compute_metrics(cfg):
     data = check_predictions(read_npz(cfg.predictions), cfg.predictions)
+    out, scores = prediction_metrics(data, cfg.locoval, cfg.lambdas, cfg.true_fps)
+    if cfg.figures:
+        prediction_figures(cfg, data, scores)
+    return {"predictions": cfg.predictions, **out}
+
+
+def extend_constant_velocity(pred, fps, seconds):
+    """pred (..., T, 2) at fps -> (..., T', 2) covering at least `seconds`, continued at the
+    velocity of its last step."""
+    T = pred.shape[-2]
+    extra = max(0, int(np.ceil(seconds * fps - T - 1e-9)))
+    step = pred[..., -1:, :] - pred[..., -2:-1, :]
+    return np.concatenate([pred, pred[..., -1:, :] + step * np.arange(1, extra + 1)[:, None]], -2)
+
+
+def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0):
+    """(metrics, scores (N, K) or None) of a checked predictions dict; with a LocoVal checkpoint
+    the metrics include the plausibility, ADE per score bin and the filter at each lambda_. Displacement metrics do not depend on time;
+    the LocoVal does: with `true_fps` the paths are scored on their real time axis and, where they
+    then cover less than the LocoVal's 4.8 s, continued at their last velocity (the `eth` scene:
+    12 rows are 2.88 s, not 4.8 s)."""
     pred, gt, obs, fps = data["pred"].astype(np.float64), data["gt"].astype(np.float64), data["obs"], float(data["fps"])
     _, _, err = displacement(pred, gt)
-    out = {"predictions": cfg.predictions, "samples": int(len(pred)), "heads": int(pred.shape[1]),
+    out = {"samples": int(len(pred)), "heads": int(pred.shape[1]),
            **trajectory_metrics(pred, gt), "per_step_error": err.mean((0, 1)).tolist()}
     full_gt = np.concatenate([obs[:, -1:], gt], 1)
     full_pred = np.concatenate([np.repeat(obs[:, None, -1:], pred.shape[1], 1), pred], 2)
-    prim_gt, prim_pred = motion_primitives(full_gt, fps), motion_primitives(full_pred, fps)
+    prim_gt, prim_pred = motion_primitives(full_gt, true_fps or fps), motion_primitives(full_pred, true_fps or fps)
     out["chi_square"] = {k: chi_square(prim_gt[k], prim_pred[k], b) for k, b in PRIMITIVE_BINS.items()}
-    if cfg.locoval:
-        from common.locoval import inputs_from_predictions, load_locoval
-        model = load_locoval(cfg.locoval)
+    if locoval:
+        from common.locoval import load_locoval, score_predictions
         t = lambda a: None if a is None else torch.as_tensor(a, dtype=torch.float32)
-        tau, v, j0 = inputs_from_predictions(t(obs), t(pred), fps, t(data.get("obs_pose")))
-        B, K = pred.shape[:2]
+        fps_l = true_fps or fps
+        pred_l = extend_constant_velocity(pred, fps_l, 4.8) if true_fps else pred
         with torch.no_grad():
-            s = model(tau.reshape(B * K, 13, 2), v.reshape(B * K, 2) if model.variant != "traj" else None,
-                      None if j0 is None or model.variant != "traj_vel_pose" else j0.reshape(B * K, 24, 3))
-        scores = s.numpy().reshape(B, K)
+            scores = score_predictions(load_locoval(locoval), t(obs), t(pred_l), fps_l, t(data.get("obs_pose"))).numpy()
         out["plausibility_mean"] = float(scores.mean())
         out["ade_by_plausibility"] = binned_ade(scores, displacement(pred, gt)[0])
-        out["filter"] = [filter_report(pred, gt, scores, lam) for lam in cfg.lambdas]
+        out["filter"] = [filter_report(pred, gt, scores, lam) for lam in lambdas]
+        return out, scores
+    return out, None
+
+
+def prediction_figures(cfg, data, scores):
+    """PNGs in cfg.figures: per-step error (seed Fig. 9); with a LocoVal also samples with every
+    head coloured by plausibility, rejected heads dashed and the last observed skeleton (Figs. 10,
+    11, 15, 16), ADE per score bin with counts (Figs. 13, 14) and ADE before / after the filter (Fig. 12)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from common.skeletons import SMPL24_PARENTS
+    os.makedirs(cfg.figures, exist_ok=True)
+    save = lambda fig, name: (fig.tight_layout(), fig.savefig(os.path.join(cfg.figures, name), dpi=110), plt.close(fig))
+    pred, gt, obs = data["pred"].astype(np.float64), data["gt"].astype(np.float64), data["obs"]
+    ade, _, err = displacement(pred, gt)
+    fps = float(data["fps"])
+    fig, ax = plt.subplots(figsize=(5, 3.2))
+    steps = np.arange(1, err.shape[-1] + 1)
+    ax.bar(steps / fps, err.mean((0, 1)), width=0.8 / fps, label="mean over heads")
+    ax.bar(steps / fps, err.min(1).mean(0), width=0.4 / fps, label="best head")
+    ax.set_xlabel("future time [s]"); ax.set_ylabel("displacement error [m]"); ax.legend(fontsize=8)
+    ax.set_title(f"per-step error, {len(pred)} samples x {pred.shape[1]} heads", fontsize=9)
+    save(fig, "per_step_error.png")
+    if scores is None:
+        return
+    lam = cfg.figure_lambda
+    keep, _ = locoval_filter(scores, lam)
+    fig, ax = plt.subplots(figsize=(5, 3.2))
+    bins = binned_ade(scores, ade)
+    x = np.arange(len(bins))
+    ax.bar(x, [b["ADE"] for b in bins])
+    for i, b in enumerate(bins):
+        ax.text(i, 0, str(b["count"]), ha="center", va="bottom", fontsize=7, color="w" if b["count"] else "k")
+    ax.set_xticks(x, [b["bin"] for b in bins], rotation=45, fontsize=7)
+    ax.set_xlabel("LocoVal score of the head"); ax.set_ylabel("ADE [m]"); ax.set_title("ADE per plausibility bin (counts in bars)", fontsize=9)
+    save(fig, "ade_by_score.png")
+    fig, ax = plt.subplots(figsize=(4.5, 3.4))
+    kept_mean = (ade * keep).sum(1) / keep.sum(1)
+    ax.boxplot([ade.mean(1), kept_mean], showfliers=False)
+    ax.set_xticks([1, 2], ["all heads", f"filtered (lambda_ = {lam:g})"])
+    ax.set_ylabel("ADE over heads per sample [m]"); ax.set_title("LocoVal filter", fontsize=9)
+    save(fig, "ade_filter_box.png")
+    rng = np.random.default_rng(cfg.seed)
+    idx = rng.choice(len(pred), min(cfg.samples, len(pred)), replace=False)
+    cols = 3
+    rows = int(np.ceil(len(idx) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.8 * rows), squeeze=False)
+    cmap = plt.get_cmap("viridis")
+    for ax, i in zip(axes.ravel(), idx):
+        o = obs[i]
+        ax.plot(*o.T, "o-", c="k", ms=3, label="observed")
+        ax.plot(*np.r_[o[-1:], gt[i]].T, "o-", c="tab:red", ms=3, label="ground truth")
+        for k in np.argsort(scores[i]):
+            ax.plot(*np.r_[o[-1:], pred[i, k]].T, "-" if keep[i, k] else "--", c=cmap(scores[i, k]), lw=1)
+        if "obs_pose" in data:                      # the last observed skeleton, side view (inset)
+            j = data["obs_pose"][i, -1]
+            fwd = o[-1] - o[-2]
+            fwd = fwd / np.linalg.norm(fwd) if np.linalg.norm(fwd) > 1e-6 else np.array([1.0, 0.0])
+            side = np.stack([j[:, :2] @ fwd, j[:, 2]], -1)
+            inset = ax.inset_axes([0.0, 0.62, 0.22, 0.38])
+            for c, par in enumerate(SMPL24_PARENTS):
+                if par >= 0:
+                    inset.plot(*np.stack([side[c], side[par]]).T, c="tab:gray", lw=1.2)
+            inset.set_aspect("equal"); inset.set_xticks([]); inset.set_yticks([])
+            inset.set_title("last pose", fontsize=6, pad=1)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(f"{data['ids'][i] if 'ids' in data else i}: best score {scores[i].max():.2f}", fontsize=8)
+    for ax in axes.ravel()[len(idx):]:
+        ax.axis("off")
+    axes[0, 0].legend(fontsize=7, loc="lower right")
+    fig.colorbar(plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, 1)), ax=axes.ravel().tolist(),
+                 label=f"LocoVal score (dashed: rejected at lambda_ = {lam:g})", shrink=0.8)
+    fig.savefig(os.path.join(cfg.figures, "samples.png"), dpi=110); plt.close(fig)
+
+
+@dataclasses.dataclass
+class TableConfig:
+    metrics: tuple = ()                        # metrics JSON files (evaluate.py metrics), one per row
+    names: tuple = ()                          # their row names (default: the file names)
+    title: str = ""
+    out: str = "out/table.md"
+    seed: int = 0
+
+
+def metrics_table(cfg):
+    """Markdown: per file and the mean, ADE/FDE and minADE/minFDE, then per lambda_ of the filter
+    the same with the filter and the rejected heads' ADE/FDE (seed Table 14 shape)."""
+    if not cfg.metrics:
+        raise DataError("table: give --metrics [a.json, b.json, ...]")
+    rows = []
+    for path in cfg.metrics:
+        if not os.path.isfile(path):
+            raise DataError(f"{path}: metrics file not found")
+        with open(path) as f:
+            rows.append(json.load(f))
+    names = list(cfg.names) or [os.path.basename(p).split(".")[0] for p in cfg.metrics]
+    if len(names) != len(rows):
+        raise DataError(f"table: {len(names)} names for {len(rows)} metrics files")
+    keys = ["ADE", "FDE", "minADE", "minFDE", "rejected_ADE", "rejected_FDE", "rejected_share"]
+    def settings(r):                                      # (setting, values) of one metrics file
+        yield "no filter", [r[k] for k in keys[:4]] + [np.nan] * 3
+        for fr in r.get("filter", []):
+            yield f"filter λ={fr['lambda']:g}", [fr[k] for k in keys]
+    per_file = [list(settings(r)) for r in rows]
+    lines = ([cfg.title, ""] if cfg.title else []) + [
+        "| scene | setting | ADE | FDE | minADE | minFDE | rejected ADE | rejected FDE | rejected heads |",
+        "|" + " --- |" * 9]
+    fmt = lambda v: [("—" if np.isnan(x) else f"{x:.3f}") for x in v[:6]] + ["—" if np.isnan(v[6]) else f"{100 * v[6]:.1f} %"]
+    with warnings.catch_warnings():                       # all-NaN columns (no rejected heads)
+        warnings.simplefilter("ignore", RuntimeWarning)
+        mean = [(name, list(np.nanmean(np.array([f[i][1] for f in per_file], float), 0)))
+                for i, (name, _) in enumerate(per_file[0])] if len({len(f) for f in per_file}) == 1 else []
+    for scene, sets in list(zip(names, per_file)) + ([("mean", mean)] if mean else []):
+        for setting, v in sets:
+            lines.append(f"| {scene} | {setting} | " + " | ".join(fmt(v)) + " |")
+    return "\n".join(lines) + "\n"
+
+
+@dataclasses.dataclass
+class HTPConfig:
+    checkpoint: str = "out/htp.pt"
+    data: str = ""                             # '' = the data the checkpoint was trained on
+    split: str = "test"
+    out: str = "out/predictions.npz"
+    seed: int = 0
+
+
+def htp_predictions(cfg):
+    """A predictions file of a train_htp.py checkpoint on one split of its (or other) data."""
+    from common.htp import load_htp, load_windows, predict
+    model, ck = load_htp(cfg.checkpoint)
+    c = ck["config"]
+    w = load_windows(cfg.data or c["data"], cfg.split, c["obs_len"], c["pred_len"], c["fps"], c["format"])
+    seen = slice(-c["obs_frames"], None)                       # what the predictor saw
+    out = {"pred": predict(model, w, c["obs_frames"]), "gt": w["pred"], "obs": w["obs"][:, seen],
+           "fps": np.float64(c["fps"]),
+           "ids": np.array([f"{s}/{p}/{f}" for s, p, f in zip(w["scene"], w["person"], w["start_frame"])])}
+    if "obs_pose" in w:
+        out["obs_pose"] = w["obs_pose"][:, seen]
     return out
 
 
@@ -404,7 +570,7 @@ def summary(out):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     subs = {"cases": CasesConfig, "locomotion": LocomotionConfig, "score": ScoreConfig,
-            "metrics": MetricsConfig}
+            "metrics": MetricsConfig, "htp": HTPConfig, "table": TableConfig}
     if not argv or argv[0] not in subs:
         raise SystemExit(f"usage: python evaluate.py {{{','.join(subs)}}} [--key value ...]\n\n{__doc__}")
     sub, rest = argv[0], argv[1:]
@@ -429,6 +595,18 @@ def main(argv=None):
             print(f"  LocoVal filter lambda {r['lambda']:.2f}: ADE {r['ADE']:.3f} FDE {r['FDE']:.3f} "
                   f"minADE {r['minADE']:.3f} minFDE {r['minFDE']:.3f}; rejected {r['rejected_heads']} heads "
                   f"(ADE {r['rejected_ADE']:.3f}, FDE {r['rejected_FDE']:.3f})")
+        return out
+    if sub == "table":
+        out = metrics_table(cfg)
+        atomic_write_text(cfg.out, out)
+        save_config(cfg, cfg.out)
+        print(out)
+        return out
+    if sub == "htp":
+        out = htp_predictions(cfg)
+        atomic_save_npz(cfg.out, **out)
+        save_config(cfg, cfg.out)
+        print(f"evaluate htp: {out['pred'].shape[0]} windows x {out['pred'].shape[1]} heads -> {cfg.out}")
         return out
     if sub == "score":
         out = score_cases(cfg)

@@ -52,8 +52,8 @@ class Config:
     p_real: float = 0.3              # share of tau_f from real_paths (when given)
     p_unaligned: float = 0.5         # share of generated tau_f with no alignment to v_root0
     p_dataset_pose: float = 0.5      # share of j0 from `poses` (when given)
-    real_paths: str = ""
-    poses: str = ""
+    real_paths: tuple = ()           # tracks/poses .npz files or ETH/UCY folders/files (train split)
+    poses: str = ""                  # converted poses .npz: j0 also from its train-split poses
     workers: int = 0
     hidden: tuple = (256, 256)
     lr: float = 1e-3                 # seed
@@ -116,10 +116,11 @@ def build_cache(cfg):
         print(f"train_locoval: {cfg.cache} was made with another policy or size: relabelling")
     real = poses = None
     if cfg.real_paths:
-        real = real_futures(cfg.real_paths, POINTS)
+        real = np.concatenate([real_futures(p, POINTS) for p in cfg.real_paths])
     if cfg.poses:
         d = load(cfg.poses, "poses")
-        poses = heading_aligned(d["pose"][d["pose_valid"]].astype(np.float64))
+        keep = d["pose_valid"] & (d["split"] == "train")
+        poses = heading_aligned(d["pose"][keep].astype(np.float64))
     states = InitialStates()
     data = {"policy": np.asarray(pid)}
     for name, n, seed in (("train", cfg.n_pairs, cfg.seed), ("test", cfg.n_test, cfg.seed + 1_000_000)):
@@ -319,7 +320,24 @@ def main(argv=None):
               f"real mean score {e['real_mean_score']:.3f}")
     figures(cfg, models, data, InitialStates())
     atomic_write_text(os.path.join(cfg.out_dir, "locoval_report.json"), json.dumps(report, indent=1))
+    atomic_write_text(os.path.join(cfg.out_dir, "locoval_report.md"), report_markdown(report))
     return report
+
+
+def report_markdown(report):
+    n_test, succ = report["test_pairs"], report["label_success_rate"]
+    lines = [f"{report['pairs']:,} labelled pairs (success rate {100 * succ:.2f} %) by `{os.path.relpath(report['policy'].split()[0])}` "
+             f"({' '.join(report['policy'].split()[1:])}); {n_test:,} held-out pairs of another seed.", "",
+             "| variant | held-out Spearman | held-out ROC AUC (success) | held-out MAE | best val BCE |",
+             "| --- | --- | --- | --- | --- |"]
+    for v, m in report["variants"].items():
+        lines.append(f"| {v} | {m['test_spearman']:.3f} | {m['test_auc_success']:.3f} | {m['test_mae']:.3f} | {m['val_bce']:.4f} |")
+    e = report.get("eth_ucy_real_vs_impossible")
+    if e:
+        lines += ["", f"ETH/UCY test futures (hotel, univ, zara1, zara2; {e['real_futures']:,} moving > 1 m) vs impossible "
+                  f"edits, traj_vel variant: real futures' mean score {e['real_mean_score']:.3f}; ROC AUC "
+                  + ", ".join(f"{k} {v:.3f}" for k, v in e["auc"].items()) + "."]
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":

@@ -57,7 +57,9 @@ def load_config(cfg_cls, argv=None, description=None, default_yaml=None):
     defaults = {f.name: f.default for f in dataclasses.fields(cfg_cls)}
     for key, value in values.items():   # '5e-5' is a string to YAML 1.1: coerce to the field's type
         kind = type(defaults[key])
-        if kind in (int, float) and isinstance(value, (str, int, float)) and not isinstance(value, bool):
+        if kind is tuple and isinstance(value, str):                 # one path for a list of paths
+            values[key] = (value,) if value else ()
+        elif kind in (int, float) and isinstance(value, (str, int, float)) and not isinstance(value, bool):
             try:
                 values[key] = kind(value) if kind is float else int(value)
             except ValueError:

@@ -86,6 +86,18 @@ def inputs_from_predictions(obs, pred, fps, obs_pose=None):
     return full, v, j0
 
 
+def score_predictions(locoval, obs, pred, fps, obs_pose=None):
+    """Plausibility (B, K) of predicted futures pred (B, K, T, 2) after obs (B, To, 2) [+ obs_pose
+    (B, To, 24, 3)], differentiable in pred; the LocoVal's variant picks the inputs it uses."""
+    B, K = pred.shape[:2]
+    tau, v, j0 = inputs_from_predictions(obs, pred, fps, obs_pose if locoval.variant == "traj_vel_pose" else None)
+    if locoval.variant == "traj_vel_pose" and j0 is None:
+        raise ValueError("the 'traj_vel_pose' LocoVal needs the observed poses")
+    s = locoval(tau.reshape(B * K, POINTS, 2), v.reshape(B * K, 2) if locoval.variant != "traj" else None,
+                None if j0 is None else j0.reshape(B * K, 24, 3))
+    return s.reshape(B, K)
+
+
 class LocoVal(nn.Module):
     def __init__(self, variant, hidden=(256, 256)):
         super().__init__()

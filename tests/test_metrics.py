@@ -1,6 +1,7 @@
 """Every metric of evaluate.py against hand-computed cases; the LocoVal filter's fallback and
 counting; bad prediction files."""
 import json
+import os
 
 import numpy as np
 import pytest
@@ -87,6 +88,25 @@ def test_metrics_command_with_a_locoval(tmp_path):
     assert set(out["chi_square"]) == {"speed", "acceleration", "heading_rate"}
     assert len(out["filter"]) == 3 and len(out["per_step_error"]) == 12
     assert json.load(open(tmp_path / "m.json"))["ADE"] == pytest.approx(out["ADE"])
+    # figures, and the real time axis of a file whose fps is nominal (the eth quirk)
+    out2 = evaluate.main(["metrics", "--predictions", str(path), "--locoval", str(lv), "--true-fps", "4.0",
+                          "--figures", str(tmp_path / "fig"), "--out", str(tmp_path / "m2.json")])
+    assert out2["ADE"] == out["ADE"] and out2["plausibility_mean"] != out["plausibility_mean"]
+    assert sorted(os.listdir(tmp_path / "fig")) == ["ade_by_score.png", "ade_filter_box.png",
+                                                     "per_step_error.png", "samples.png"]
+    # the table of several metrics files: a row per setting, and the mean
+    table = evaluate.main(["table", "--metrics", f"[{tmp_path / 'm.json'}, {tmp_path / 'm2.json'}]",
+                           "--names", "[a, b]", "--out", str(tmp_path / "t.md")])
+    rows = [r for r in table.splitlines() if r.startswith("| ")][2:]           # after header, rule
+    assert len(rows) == 3 * 4 and rows[-4].startswith("| mean | no filter |")
+    assert f"{out['ADE']:.3f}" in rows[0]
+
+
+def test_extend_constant_velocity():
+    pred = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 1.0]])          # 3 points at 2 fps = 1.5 s
+    out = evaluate.extend_constant_velocity(pred, 2.0, 2.5)        # -> 5 points, last step repeated
+    assert np.allclose(out, [[0, 0], [1, 0.5], [2, 1], [3, 1.5], [4, 2.0]])
+    assert evaluate.extend_constant_velocity(pred, 2.0, 1.0).shape == (3, 2)
 
 
 @pytest.mark.parametrize("case,msg", [("missing", "missing key"), ("shape", "expected \\(N, K, T, 2\\)"),

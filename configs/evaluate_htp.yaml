@@ -1,0 +1,1 @@
+# defaults live in evaluate.py HTPConfig; override here

@@ -1,0 +1,1 @@
+# defaults live in evaluate.py TableConfig; override here

@@ -1,0 +1,1 @@
+# defaults live in train_htp.py Config; override here

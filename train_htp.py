@@ -1,0 +1,300 @@
+"""Stage 2 (seed A.2, B.2, B.4): train the HTP network with the displacement loss + the EmLoco loss.
+
+Reads   windows of a source (`data`: a poses/tracks .npz with a split column, e.g. the demo's
+        out/demo_poses_filtered.npz; an ETH/UCY scene folder with train/val/test; trajnet/JTA/JRDB
+        files) and, for alpha > 0, a frozen LocoVal checkpoint (train_locoval.py)
+Writes  <out>              best-validation checkpoint (what evaluate.py htp loads)
+        <out>.resume.pt    the last epoch + optimiser and RNG states, for --resume
+        <out>.csv          one row per epoch;  <out>.config.yaml
+        with `alphas`: <sweep_dir>/alpha<a>_seed<s>.pt per run and <sweep_dir>/table.{md,json}
+
+Loss (seed A.2):  L = L_T + alpha * L_E
+    L_T  displacement: per head the mean L2 distance to the ground truth over the Tp future steps;
+         K = 1: that distance; K > 1: its minimum over heads (`loss: min`, the seed's minMSE) or
+         its mean over heads (`loss: mean`, meanMSE, Table 9)
+    L_E  = mean over heads and batch of (LocoVal(tau_hat, j0, v_root0) - 1)^2, with tau_hat the
+         prediction from the last observed position (13 points at 2.5 fps; common/locoval.py
+         resamples other fps and rejects a horizon under 4.8 s), j0 the last observed pose and
+         v_root0 from the last two observed positions, all from frames the predictor sees. The
+         LocoVal is frozen (eval mode, requires_grad False): gradients reach the predictor through
+         tau_hat only. Its variant decides the inputs: 'traj_vel_pose' for data with poses (samples
+         whose last pose is absent or filtered out are left out of L_E), 'traj_vel' without.
+
+Masking during training (each off at 0; Social-Transmotion): modality level drops a sample's whole
+pose modality (the trajectory is always kept), keypoint level drops a joint in every frame, frame
+level drops every token of an observed frame (never the last one), location level drops single
+trajectory positions (primary and neighbours). `obs_frames: 2` is the momentary observation.
+Adam lr 1e-4 (seed), gradient clipping, random rotation about the last observed position.
+Several GPUs: `torchrun --nproc_per_node N train_htp.py ...` (DDP; gloo on CPU, nccl on GPU).
+"""
+import csv
+import dataclasses
+import io
+import json
+import os
+import time
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from common.config import load_config, save_config
+from common.htp import build_model, load_windows, make_inputs, predict, rotate_inputs, validity_masks
+from common.io import DataError, atomic_torch_save, atomic_write_text, load_torch, seed_everything
+from common.locoval import load_locoval, score_predictions
+
+
+@dataclasses.dataclass
+class Config:
+    data: str = "out/demo_poses_filtered.npz"
+    format: str = "auto"
+    obs_len: int = 9                 # observed frames of a window (8 for ETH/UCY)
+    pred_len: int = 12               # predicted frames (4.8 s at 2.5 fps)
+    fps: float = 2.5
+    obs_frames: int = 0              # frames the predictor sees (0 = obs_len; 2 = momentary)
+    use_pose: bool = True            # pose tokens when the data has poses
+    heads: int = 1                   # K futures
+    loss: str = "min"                # K > 1: min (minMSE) | mean (meanMSE) over heads
+    alpha: float = 0.0               # EmLoco weight
+    locoval: str = ""                # LocoVal checkpoint (needed for alpha > 0; scores val/test)
+    lambda_: float = 0.8             # LocoVal filter threshold for the test metrics
+    d_model: int = 64
+    layers: int = 2                  # cross-modality transformer
+    social_layers: int = 2
+    attn_heads: int = 4
+    dropout: float = 0.0             # the masking regularises; dropout doubles a CPU step
+    p_modality: float = 0.1
+    p_keypoint: float = 0.1
+    p_frame: float = 0.1
+    p_location: float = 0.1
+    rotate: bool = True
+    epochs: int = 60
+    batch: int = 64
+    lr: float = 1e-4                 # seed
+    grad_clip: float = 1.0
+    device: str = "auto"             # auto | cpu | cuda
+    out: str = "out/htp.pt"
+    resume: bool = False
+    seed: int = 0
+    alphas: tuple = ()               # sweep: train every (alpha, seed) and write a table
+    seeds: tuple = (0, 1, 2)
+    sweep_dir: str = "out/htp_sweep"
+
+
+# ---------------------------------------------------------------- masks and losses
+def training_masks(inp, cfg, gen):
+    """Validity masks plus the four masking levels (True = token left out)."""
+    m = validity_masks(inp)
+    B, To = inp["obs"].shape[:2]
+    M = inp["nb"].shape[1]
+    r = lambda *shape: torch.rand(*shape, generator=gen)
+    frame = r(B, To) < cfg.p_frame
+    frame[:, -1] = False                                          # the current frame stays
+    traj = m["traj"] | frame | (r(B, To) < cfg.p_location)
+    traj[:, -1] = m["traj"][:, -1]                              # ... and its position
+    pose = m["pose"] | frame[..., None] | (r(B, 1, 24) < cfg.p_keypoint) | (r(B, 1, 1) < cfg.p_modality)
+    nb = m["nb"] | frame[:, None] | (r(B, M, To) < cfg.p_location)
+    return {k: v.to(inp["obs"].device) for k, v in (("traj", traj), ("pose", pose), ("nb", nb))}
+
+
+def head_distance(pred, gt):
+    """(B, K): mean over future steps of the L2 distance of each head to the ground truth."""
+    return (pred - gt[:, None]).norm(dim=-1).mean(-1)
+
+
+def displacement_loss(pred, gt, kind):
+    d = head_distance(pred, gt)                                   # (B, K)
+    return (d.min(1).values if kind == "min" else d.mean(1)).mean()
+
+
+def emloco_loss(locoval, inp, pred, fps):
+    """mean over heads and batch of (LocoVal - 1)^2; pose variant: samples with a last pose only."""
+    pose = inp["pose"] if locoval.variant == "traj_vel_pose" else None
+    s = score_predictions(locoval, inp["obs"], pred, fps, pose)  # (B, K)
+    if pose is None:
+        return ((s - 1) ** 2).mean()
+    w = inp["pose_valid"][:, -1].to(s.dtype)[:, None]
+    return (w * (s - 1) ** 2).sum() / (w.sum() * s.shape[1]).clamp_min(1)
+
+
+# ---------------------------------------------------------------- distributed
+def distributed():
+    """(rank, world size); starts the process group under torchrun."""
+    world = int(os.environ.get("WORLD_SIZE", "1"))
+    if world > 1 and not torch.distributed.is_initialized():
+        torch.distributed.init_process_group("nccl" if torch.cuda.is_available() else "gloo")
+    return int(os.environ.get("RANK", "0")), world
+
+
+def pick_device(name):
+    if name == "auto":
+        name = "cuda" if torch.cuda.is_available() else "cpu"
+    if name == "cuda":
+        return torch.device("cuda", int(os.environ.get("LOCAL_RANK", "0")))
+    return torch.device(name)
+
+
+# ---------------------------------------------------------------- evaluation of a split
+def split_metrics(model, w, cfg, locoval=None):
+    """(ADE/FDE over heads and min over heads of windows w, with the mean LocoVal score when given;
+    predictions (W, K, Tp, 2); scores (W, K) or None)."""
+    obs_frames = cfg.obs_frames or cfg.obs_len
+    pred = predict(model, w, obs_frames)                          # (W, K, Tp, 2)
+    d = np.linalg.norm(pred - w["pred"][:, None], axis=-1)         # (W, K, Tp)
+    out = {"ADE": float(d.mean()), "FDE": float(d[..., -1].mean()),
+           "minADE": float(d.mean(-1).min(1).mean()), "minFDE": float(d[..., -1].min(1).mean())}
+    if locoval is not None:
+        t = lambda a: torch.as_tensor(a, dtype=torch.float32)
+        pose = t(w["obs_pose"][:, -obs_frames:]) if "obs_pose" in w else None
+        with torch.no_grad():
+            scores = score_predictions(locoval, t(w["obs"][:, -obs_frames:]), t(pred), cfg.fps, pose).numpy()
+        out["score"] = float(scores.mean())
+        return out, pred, scores
+    return out, pred, None
+
+
+# ---------------------------------------------------------------- one training run
+def train(cfg):
+    rank, world = distributed()
+    seed_everything(cfg.seed)
+    device = pick_device(cfg.device)
+    if cfg.heads > 1 and cfg.loss not in ("min", "mean"):
+        raise DataError(f"loss '{cfg.loss}': expected min or mean")
+    obs_frames = cfg.obs_frames or cfg.obs_len
+    if not 2 <= obs_frames <= cfg.obs_len:
+        raise DataError(f"obs_frames {cfg.obs_frames}: needs 2 <= obs_frames <= obs_len ({cfg.obs_len})")
+    w = {s: load_windows(cfg.data, s, cfg.obs_len, cfg.pred_len, cfg.fps, cfg.format) for s in ("train", "val")}
+    use_pose = cfg.use_pose and "obs_pose" in w["train"]
+    locoval = None
+    if cfg.locoval:
+        locoval = load_locoval(cfg.locoval).to(device)             # frozen: eval, no grad
+        if locoval.variant == "traj_vel_pose" and not use_pose:
+            raise DataError(f"{cfg.locoval}: a pose LocoVal, but {cfg.data} has no poses (use traj_vel)")
+    elif cfg.alpha > 0:
+        raise DataError("alpha > 0 needs a LocoVal checkpoint (--locoval)")
+
+    model_cfg = dataclasses.replace(cfg, use_pose=use_pose, obs_frames=obs_frames)
+    model = build_model(model_cfg).to(device)
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    gen = torch.Generator().manual_seed(cfg.seed)
+    start, best, best_state, rows = 0, float("inf"), None, []
+    resume_path = cfg.out + ".resume.pt"
+    if cfg.resume and os.path.exists(resume_path):
+        ck = load_torch(resume_path)
+        if ck.get("kind") != "htp_resume":
+            raise DataError(f"{resume_path}: not a train_htp.py resume checkpoint")
+        model.load_state_dict(ck["model"]); opt.load_state_dict(ck["opt"])
+        gen.set_state(ck["gen"]); torch.set_rng_state(ck["torch_rng"])
+        start, best, best_state, rows = ck["epoch"], ck["best"], ck["best_state"], ck["rows"]
+        if rank == 0:
+            print(f"train_htp: resuming {resume_path} at epoch {start}")
+    net = torch.nn.parallel.DistributedDataParallel(model) if world > 1 else model
+
+    n = len(w["train"]["obs"])
+    header = ["epoch", "loss", "L_T", "L_E", "val_ADE", "val_FDE", "val_minADE", "val_minFDE", "val_score", "seconds"]
+    for epoch in tqdm(range(start, cfg.epochs), desc=f"HTP alpha={cfg.alpha:g} seed={cfg.seed}",
+                      disable=rank != 0, initial=start, total=cfg.epochs):
+        t0 = time.time()
+        net.train()
+        perm = torch.randperm(n, generator=gen)[rank::world]       # each rank its share
+        sums = np.zeros(3)
+        batches = perm.split(cfg.batch)
+        for idx in batches:
+            inp = {k: v.to(device) for k, v in make_inputs(w["train"], idx.numpy(), obs_frames, use_pose).items()}
+            if cfg.rotate:
+                inp = rotate_inputs(inp, torch.rand(len(idx), generator=gen).to(device) * 2 * np.pi)
+            pred = net(inp, training_masks(inp, cfg, gen))         # (B, K, Tp, 2)
+            l_t = displacement_loss(pred, inp["gt"], cfg.loss)
+            l_e = emloco_loss(locoval, inp, pred, cfg.fps) if cfg.alpha > 0 else torch.zeros(())
+            loss = l_t + cfg.alpha * l_e
+            opt.zero_grad(); loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
+            opt.step()
+            sums += [loss.item(), l_t.item(), l_e.item()]
+        model.eval()
+        val = split_metrics(model, w["val"], model_cfg, locoval)[0]
+        key = val["minADE"] if cfg.heads > 1 and cfg.loss == "min" else val["ADE"]
+        if key < best:
+            best, best_state = key, {k: v.detach().cpu().clone() for k, v in model.state_dict().items()}
+        rows.append([epoch + 1, *[round(float(x), 5) for x in sums / len(batches)],
+                     *[round(val[k], 5) for k in ("ADE", "FDE", "minADE", "minFDE")], round(val.get("score", float("nan")), 5),
+                     round(time.time() - t0, 2)])
+        if rank == 0:
+            atomic_torch_save({"kind": "htp_resume", "model": model.state_dict(), "opt": opt.state_dict(),
+                               "gen": gen.get_state(), "torch_rng": torch.get_rng_state(), "epoch": epoch + 1,
+                               "best": best, "best_state": best_state, "rows": rows}, resume_path)
+            buf = io.StringIO(); csv.writer(buf).writerows([header, *rows])
+            atomic_write_text(cfg.out + ".csv", buf.getvalue())
+    if rank == 0:
+        atomic_torch_save({"kind": "htp", "config": dataclasses.asdict(model_cfg), "model": best_state,
+                           "best_val": best, "epochs": cfg.epochs, "locoval": cfg.locoval}, cfg.out)
+        save_config(cfg, cfg.out)
+    model.load_state_dict(best_state)
+    return model.eval(), model_cfg, locoval
+
+
+def test_metrics(model, model_cfg, locoval):
+    """Test-split metrics of a trained model, with the LocoVal filter at lambda_ when scored."""
+    import evaluate
+    w = load_windows(model_cfg.data, "test", model_cfg.obs_len, model_cfg.pred_len, model_cfg.fps, model_cfg.format)
+    out, pred, scores = split_metrics(model, w, model_cfg, locoval)
+    if scores is not None:
+        out["filter"] = evaluate.filter_report(pred.astype(np.float64), w["pred"].astype(np.float64), scores, model_cfg.lambda_)
+    return out
+
+
+# ---------------------------------------------------------------- alpha sweep (seed Table 7)
+def sweep(cfg):
+    runs = []
+    for alpha in cfg.alphas:
+        for seed in cfg.seeds:
+            out = os.path.join(cfg.sweep_dir, f"alpha{alpha:g}_seed{seed}.pt")
+            run = dataclasses.replace(cfg, alpha=float(alpha), seed=int(seed), out=out, alphas=())
+            model, model_cfg, locoval = train(run)
+            runs.append({"alpha": float(alpha), "seed": int(seed), "checkpoint": out,
+                         **test_metrics(model, model_cfg, locoval)})
+    table = sweep_table(cfg, runs)
+    os.makedirs(cfg.sweep_dir, exist_ok=True)
+    atomic_write_text(os.path.join(cfg.sweep_dir, "table.json"), json.dumps({"config": dataclasses.asdict(cfg), "runs": runs}, indent=1))
+    atomic_write_text(os.path.join(cfg.sweep_dir, "table.md"), table)
+    save_config(cfg, os.path.join(cfg.sweep_dir, "table.md"))
+    print(table)
+    return runs
+
+
+def sweep_table(cfg, runs):
+    """Markdown: per alpha, mean +- std over seeds of the test metrics (and with the filter)."""
+    keys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + (["score"] if cfg.locoval else [])
+    fkeys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + ["rejected_ADE", "rejected_FDE"]
+    ms = lambda v: f"{np.mean(v):.3f} ± {np.std(v):.3f}"
+    lines = [f"Test split of `{cfg.data}`, K = {cfg.heads}, obs {cfg.obs_frames or cfg.obs_len} frames, "
+             f"{cfg.epochs} epochs, seeds {list(cfg.seeds)} (mean ± std over seeds).", "",
+             "| alpha | " + " | ".join(keys) + " |", "|" + " --- |" * (len(keys) + 1)]
+    for a in cfg.alphas:
+        rs = [r for r in runs if r["alpha"] == float(a)]
+        lines.append(f"| {a:g} | " + " | ".join(ms([r[k] for r in rs]) for k in keys) + " |")
+    if cfg.locoval:
+        lines += ["", f"With the LocoVal filter (lambda_ = {cfg.lambda_:g}; a sample with no head passing keeps its best-scored head):", "",
+                  "| alpha | " + " | ".join(fkeys) + " | rejected heads |", "|" + " --- |" * (len(fkeys) + 2)]
+        for a in cfg.alphas:
+            rs = [r["filter"] for r in runs if r["alpha"] == float(a)]
+            lines.append(f"| {a:g} + filter | " + " | ".join(ms([r[k] for r in rs]) for k in fkeys)
+                         + f" | {np.mean([r['rejected_share'] for r in rs]) * 100:.1f} % |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    cfg = load_config(Config, argv, __doc__.splitlines()[0], "configs/train_htp.yaml")
+    if cfg.alphas:
+        return sweep(cfg)
+    model, model_cfg, locoval = train(cfg)
+    if distributed()[0] == 0:
+        print(f"train_htp: best validation {cfg.out}: {json.dumps(test_metrics(model, model_cfg, locoval))}")
+    return model
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except DataError as e:
+        raise SystemExit(f"train_htp: error: {e}")
