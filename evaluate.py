@@ -475,6 +475,8 @@ class TableConfig:
     metrics: tuple = ()                        # metrics JSON files (evaluate.py metrics), one per row
     names: tuple = ()                          # their row names (default: the file names)
     title: str = ""
+    row_label: str = "scene"                   # the first column's name
+    mean: bool = True                          # add the mean over the files
     out: str = "out/table.md"
     seed: int = 0
 
@@ -500,13 +502,13 @@ def metrics_table(cfg):
             yield f"filter λ={fr['lambda']:g}", [fr[k] for k in keys]
     per_file = [list(settings(r)) for r in rows]
     lines = ([cfg.title, ""] if cfg.title else []) + [
-        "| scene | setting | ADE | FDE | minADE | minFDE | rejected ADE | rejected FDE | rejected heads |",
+        f"| {cfg.row_label} | setting | ADE | FDE | minADE | minFDE | rejected ADE | rejected FDE | rejected heads |",
         "|" + " --- |" * 9]
     fmt = lambda v: [("—" if np.isnan(x) else f"{x:.3f}") for x in v[:6]] + ["—" if np.isnan(v[6]) else f"{100 * v[6]:.1f} %"]
     with warnings.catch_warnings():                       # all-NaN columns (no rejected heads)
         warnings.simplefilter("ignore", RuntimeWarning)
         mean = [(name, list(np.nanmean(np.array([f[i][1] for f in per_file], float), 0)))
-                for i, (name, _) in enumerate(per_file[0])] if len({len(f) for f in per_file}) == 1 else []
+                for i, (name, _) in enumerate(per_file[0])] if cfg.mean and len({len(f) for f in per_file}) == 1 else []
     for scene, sets in list(zip(names, per_file)) + ([("mean", mean)] if mean else []):
         for setting, v in sets:
             lines.append(f"| {scene} | {setting} | " + " | ".join(fmt(v)) + " |")

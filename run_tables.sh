@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # The README's result tables, each from its own command (outputs in out/tables/, tables in results/).
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20), 3 seeds
-#   bash run_tables.sh eth_ucy    zero-shot LocoVal filter of a 20-head predictor per leave-one-out
-#                                 split, and EmLoco vs alpha = 0 on zara1 and hotel, 3 seeds
+#   bash run_tables.sh demo_ablations   meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
+#   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
+#                                 leave-one-out split (alpha = 0)
+#   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds
+#   bash run_tables.sh eth_ucy    both ETH/UCY tables
 #   bash run_tables.sh readme     copy results/*.md into README.md between its table markers
 # (demo and eth_ucy end with `readme` too, so the README always shows what the commands wrote)
 # lambda_: the seed's 0.75 / 0.8 / 0.85, and 0.5 / 0.4, in the range our LocoVal's scores take
@@ -26,8 +29,22 @@ demo() {
     cp out/tables/demo_k20/table.md results/demo_k20.md
 }
 
-eth_ucy() {
+demo_ablations() {
+    [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
+    $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --loss mean --alphas "[0, $ALPHA]" \
+        --seeds "[0, 1, 2]" --sweep-dir out/tables/demo_k20_meanmse
+    cp out/tables/demo_k20_meanmse/table.md results/demo_k20_meanmse.md
+    $PY train_htp.py --config configs/htp_demo.yaml --obs-frames 2 --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
+        --sweep-dir out/tables/demo_momentary
+    cp out/tables/demo_momentary/table.md results/demo_momentary.md
+}
+
+check_eth_ucy() {
     [ -d "$ETH_UCY" ] || { echo "run_tables: ETH/UCY not found at $ETH_UCY (set ETH_UCY=...)"; exit 1; }
+}
+
+eth_ucy_zero_shot() {
+    check_eth_ucy
     local names=() files=()
     for scene in eth hotel univ zara1 zara2; do
         local out=out/tables/eth_ucy/$scene
@@ -46,6 +63,10 @@ eth_ucy() {
     local IFS=,
     $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out results/eth_ucy_zero_shot.md \
         --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal"
+}
+
+eth_ucy_emloco() {
+    check_eth_ucy
     for scene in zara1 hotel; do
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval checkpoints/locoval_traj_vel.pt --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
@@ -71,8 +92,11 @@ EOF
 
 case "${1:-}" in
     demo) demo; readme ;;
-    eth_ucy) eth_ucy; readme ;;
-    all) demo; eth_ucy; readme ;;
+    demo_ablations) demo_ablations; readme ;;
+    eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
+    eth_ucy_emloco) eth_ucy_emloco; readme ;;
+    eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
+    all) demo; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|eth_ucy|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {demo|demo_ablations|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|all|readme}"; exit 2 ;;
 esac

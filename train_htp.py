@@ -266,16 +266,18 @@ def sweep_table(cfg, runs):
     """Markdown: per alpha, mean +- std over seeds of the test metrics (and with the filter)."""
     keys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + (["score"] if cfg.locoval else [])
     fkeys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + ["rejected_ADE", "rejected_FDE"]
-    ms = lambda v: f"{np.mean(v):.3f} ± {np.std(v):.3f}"
+    ms = lambda v: "—" if np.isnan(v).all() else f"{np.nanmean(v):.3f} ± {np.nanstd(v):.3f}"
     lines = [f"Test split of `{cfg.data}`, K = {cfg.heads}, obs {cfg.obs_frames or cfg.obs_len} frames, "
              f"{cfg.epochs} epochs, seeds {list(cfg.seeds)} (mean ± std over seeds).", "",
-             "| alpha | " + " | ".join(keys) + " |", "|" + " --- |" * (len(keys) + 1)]
+             "| alpha | " + " | ".join(k.replace("score", "mean LocoVal score") for k in keys) + " |",
+             "|" + " --- |" * (len(keys) + 1)]
     for a in cfg.alphas:
         rs = [r for r in runs if r["alpha"] == float(a)]
         lines.append(f"| {a:g} | " + " | ".join(ms([r[k] for r in rs]) for k in keys) + " |")
-    if cfg.locoval:
+    if cfg.locoval and cfg.heads > 1:                             # K = 1: the filter keeps the head
         lines += ["", f"With the LocoVal filter (lambda_ = {cfg.lambda_:g}; a sample with no head passing keeps its best-scored head):", "",
-                  "| alpha | " + " | ".join(fkeys) + " | rejected heads |", "|" + " --- |" * (len(fkeys) + 2)]
+                  "| alpha | " + " | ".join(k.replace("_", " ") for k in fkeys) + " | rejected heads |",
+                  "|" + " --- |" * (len(fkeys) + 2)]
         for a in cfg.alphas:
             rs = [r["filter"] for r in runs if r["alpha"] == float(a)]
             lines.append(f"| {a:g} + filter | " + " | ".join(ms([r[k] for r in rs]) for k in fkeys)

@@ -42,19 +42,21 @@ def load_config(cfg_cls, argv=None, description=None, default_yaml=None):
         if not isinstance(loaded, dict):
             raise DataError(f"{args.config}: a config file must hold a mapping of key: value")
         values.update(loaded)
+    defaults = {f.name: f.default for f in dataclasses.fields(cfg_cls)}
+    # a text field keeps the text as typed ('a: b' would be a mapping to YAML)
+    parse = lambda key, text: text if isinstance(defaults.get(key), str) else _parse_value(text)
     for item in args.set:
         if "=" not in item:
             raise DataError(f"--set {item}: expected KEY=VALUE")
         key, text = item.split("=", 1)
-        values[key.strip()] = _parse_value(text)
+        values[key.strip()] = parse(key.strip(), text)
     for name in names:
         text = getattr(args, "flag_" + name)
         if text is not None:
-            values[name] = _parse_value(text)
+            values[name] = parse(name, text)
     unknown = sorted(set(values) - set(names))
     if unknown:
         raise DataError(f"unknown config key(s) {unknown}; known keys: {names}")
-    defaults = {f.name: f.default for f in dataclasses.fields(cfg_cls)}
     for key, value in values.items():   # '5e-5' is a string to YAML 1.1: coerce to the field's type
         kind = type(defaults[key])
         if kind is tuple and isinstance(value, str):                 # one path for a list of paths

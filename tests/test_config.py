@@ -41,3 +41,8 @@ def test_saved_beside_output(tmp_path):
     out = tmp_path / "result.npz"
     save_config(Cfg(alpha=7.0), out)
     assert yaml.safe_load(open(str(out) + ".config.yaml"))["alpha"] == 7.0
+
+
+def test_text_fields_keep_the_text_and_one_path_is_a_list():
+    cfg = load_config(Cfg, ["--name", "Demo: baseline, EmLoco", "--items", "only/one.npz"])
+    assert cfg.name == "Demo: baseline, EmLoco" and cfg.items == ("only/one.npz",)

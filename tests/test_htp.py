@@ -153,7 +153,7 @@ def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
 
 def test_alpha_sweep_writes_table(data, tmp_path):
     lv = _locoval(str(tmp_path / "lv.pt"))
-    train_htp.main(_args(tmp_path, data, epochs=1, locoval=lv, alphas="[0,1]", seeds="[0,1]",
+    train_htp.main(_args(tmp_path, data, epochs=1, heads=2, locoval=lv, alphas="[0,1]", seeds="[0,1]",
                          sweep_dir=str(tmp_path / "sweep")))
     table = open(tmp_path / "sweep" / "table.md").read()
     assert "| 0 |" in table and "| 1 |" in table and "+ filter" in table

@@ -1,0 +1,111 @@
+"""Benchmark (not a test): HTP training samples/s (K = 1 and 20, without and with the EmLoco loss)
+and inference latency per sample, side by side in one run, on the demo windows; then the peak
+memory (max RSS) of each stage, each run as its own process on the demo data.
+
+    python benchmarks/bench_htp.py [--data out/demo_poses_filtered.npz] [--steps 20] [--no-memory]
+"""
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import torch
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, REPO)
+import train_htp  # noqa: E402
+from common.htp import HTPModel, load_windows, make_inputs  # noqa: E402
+from common.locoval import load_locoval  # noqa: E402
+
+
+def training_rate(w, heads, locoval, steps, batch=64):
+    torch.manual_seed(0)
+    model = HTPModel(9, 12, heads=heads)
+    opt = torch.optim.Adam(model.parameters(), lr=1e-4)
+    cfg, gen = train_htp.Config(), torch.Generator().manual_seed(0)
+    idx = [np.arange(i * batch, (i + 1) * batch) % len(w["obs"]) for i in range(steps + 2)]
+    for k, ix in enumerate(idx):
+        if k == 2:                                                   # two warm-up steps
+            t0 = time.perf_counter()
+        inp = make_inputs(w, ix, 9)
+        pred = model(inp, train_htp.training_masks(inp, cfg, gen))
+        loss = train_htp.displacement_loss(pred, inp["gt"], "min")
+        if locoval is not None:
+            loss = loss + train_htp.emloco_loss(locoval, inp, pred, 2.5)
+        opt.zero_grad(); loss.backward(); opt.step()
+    return steps * batch / (time.perf_counter() - t0)
+
+
+def latency(w, heads, batch):
+    model = HTPModel(9, 12, heads=heads).eval()
+    inp = make_inputs(w, np.arange(batch) % len(w["obs"]), 9)
+    with torch.no_grad():
+        model(inp)
+        t0 = time.perf_counter()
+        for _ in range(10):
+            model(inp)
+    return (time.perf_counter() - t0) / 10 / batch * 1e3
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--data", default=os.path.join(REPO, "out", "demo_poses_filtered.npz"))
+    ap.add_argument("--locoval", default=os.path.join(REPO, "checkpoints", "locoval_traj_vel_pose.pt"))
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--no-memory", action="store_true")
+    a = ap.parse_args()
+    if not os.path.exists(a.data):
+        raise SystemExit(f"bench_htp: {a.data} not found: run bash run_all.sh first")
+    w = load_windows(a.data, "train", 9, 12, 2.5)
+    locoval = load_locoval(a.locoval)
+    print(f"HTP on {len(w['obs'])} demo windows (9 + 12 frames, poses, up to 8 neighbours), batch 64, "
+          f"{torch.get_num_threads()} threads")
+    print("| setting | training samples/s | ratio |")
+    print("| --- | --- | --- |")
+    base = None
+    for heads in (1, 20):
+        for name, lv in (("L_T", None), ("L_T + alpha L_E", locoval)):
+            r = training_rate(w, heads, lv, a.steps)
+            base = base or r
+            print(f"| K = {heads}, {name} | {r:.0f} | {r / base:.2f} |")
+    print("\n| inference | ms per sample (batch 1) | ms per sample (batch 256) |")
+    print("| --- | --- | --- |")
+    for heads in (1, 20):
+        print(f"| K = {heads} | {latency(w, heads, 1):.2f} | {latency(w, heads, 256):.3f} |")
+    if a.no_memory:
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        py = sys.executable
+        stages = [
+            ("convert_poses", [py, "convert_poses.py", "--input", "demo/demo_tracks.npz", "--out", f"{tmp}/p.npz"]),
+            ("filter_poses", [py, "filter_poses.py", "--input", f"{tmp}/p.npz", "--out", f"{tmp}/f.npz",
+                              "--actions", "demo/demo_actions.csv"]),
+            ("", [py, "evaluate.py", "cases", "--n", "20", "--out", f"{tmp}/c.npz"]),
+            ("evaluate locomotion (20 cases, 2 workers)", [py, "evaluate.py", "locomotion", "--cases", f"{tmp}/c.npz", "--out", f"{tmp}/l.npz", "--film", "-1"]),
+            ("train_locomotion (2 iterations, 2 workers)", [py, "train_locomotion.py", "--iterations", "2",
+                                                           "--steps-per-worker", "256", "--out", f"{tmp}/loco.pt"]),
+            ("train_htp (2 epochs, K = 20, EmLoco)", [py, "train_htp.py", "--data", f"{tmp}/f.npz", "--epochs", "2",
+                                                     "--heads", "20", "--alpha", "1", "--locoval", a.locoval,
+                                                     "--out", f"{tmp}/h.pt"]),
+            ("evaluate htp", [py, "evaluate.py", "htp", "--checkpoint", f"{tmp}/h.pt", "--out", f"{tmp}/pr.npz"]),
+        ]
+        print("\n| stage (demo data) | peak memory: max RSS of its largest process [MiB] | wall [s] |")
+        print("| --- | --- | --- |")
+        # each stage runs under a small launcher process, so that its max RSS is its own (a child
+        # forked straight from this process would start with this process's pages counted)
+        launcher = ("import resource, subprocess, sys; r = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL); "
+                    "print(r.returncode, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+        for name, cmd in stages:
+            t0 = time.perf_counter()
+            r = subprocess.run([py, "-c", launcher, *cmd], cwd=REPO, capture_output=True, text=True)
+            code, rss = r.stdout.split()[-2:]
+            if int(code):
+                raise SystemExit(f"bench_htp: {' '.join(cmd)} failed:\n{r.stderr[-1500:]}")
+            if name:
+                print(f"| {name} | {int(rss) / 1024:.0f} | {time.perf_counter() - t0:.1f} |")
+
+if __name__ == "__main__":
+    main()
