@@ -51,6 +51,8 @@ class Config:
     n_test: int = 2000               # held-out pairs (other seed), never trained on
     p_real: float = 0.3              # share of tau_f from real_paths (when given)
     p_unaligned: float = 0.5         # share of generated tau_f with no alignment to v_root0
+    p_jagged: float = 0.0            # share of tau_f made jagged (zigzag / jitter / x2-4 speed):
+                                     # hard negatives an EmLoco-trained predictor would otherwise exploit
     p_dataset_pose: float = 0.5      # share of j0 from `poses` (when given)
     real_paths: tuple = ()           # tracks/poses .npz files or ETH/UCY folders/files (train split)
     poses: str = ""                  # converted poses .npz: j0 also from its train-split poses
@@ -88,6 +90,8 @@ def sample_pairs(n, rng, cfg, states, real=None, poses=None):
             tr, src = generate(rng, gen), "generator_unaligned"
         else:
             tr, src = generate(rng, gen, v0=np.linalg.norm(v), heading0=np.arctan2(v[1], v[0])), "generator"
+        if rng.uniform() < cfg.p_jagged:
+            tr, src = jagged(tr, rng), "jagged"
         yaw = rng.uniform(-np.pi, np.pi)                            # the whole pair to a random heading
         out["traj"].append(rotate_xy(tr, yaw))
         out["vel"].append(rotate_xy(v, yaw))
@@ -95,6 +99,20 @@ def sample_pairs(n, rng, cfg, states, real=None, poses=None):
         out["source"].append(src)
     return (np.array(out["traj"]), np.array(out["vel"]), np.array(out["pose"], np.float32),
             np.array(out["source"]))
+
+
+def jagged(tr, rng):
+    """A path (13, 2) made jagged one of three ways (labelled by rollouts like any other pair):
+    alternating sideways offsets of 0.3-2 m, per-point jitter of 0.2-1 m, or 2-4 times its speed."""
+    kind = rng.integers(3)
+    d = tr[-1] - tr[0]
+    side = np.array([-d[1], d[0]]) / (np.linalg.norm(d) + 1e-9) if np.linalg.norm(d) > 0.1 else np.array([0.0, 1.0])
+    if kind == 0:
+        sign = np.where(np.arange(POINTS) % 2, 1.0, -1.0) * (np.arange(POINTS) > 0)
+        return tr + rng.uniform(0.3, 2.0) * sign[:, None] * side
+    if kind == 1:
+        return tr + np.r_[np.zeros((1, 2)), rng.normal(0, rng.uniform(0.2, 1.0), (POINTS - 1, 2))]
+    return tr[:1] + rng.uniform(2, 4) * (tr - tr[:1])
 
 
 def policy_id(path):

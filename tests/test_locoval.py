@@ -107,3 +107,14 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
         atomic_save_npz(cases, trajectory=cache["test_traj"])
         evaluate.main(["score", "--checkpoint", str(tmp_path / "locoval_traj_vel_pose.pt"),
                        "--cases", str(cases), "--out", str(tmp_path / "s.npz")])
+
+
+def test_jagged_paths_keep_the_start_and_are_rougher():
+    rng = np.random.default_rng(0)
+    t = np.linspace(0, 4.8, 13)
+    tr = np.stack([1.2 * t, 0 * t], -1)
+    for _ in range(12):
+        j = train_locoval.jagged(tr, rng)
+        assert j.shape == (13, 2) and np.allclose(j[0], tr[0])
+        steps = np.linalg.norm(np.diff(j, axis=0), axis=-1)
+        assert steps.mean() > np.linalg.norm(np.diff(tr, axis=0), axis=-1).mean() + 0.05

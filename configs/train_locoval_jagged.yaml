@@ -1,0 +1,10 @@
+# Experiment (not the committed checkpoints): the committed settings plus 20 % jagged paths as hard
+# negatives, so that an EmLoco-trained predictor cannot exploit the LocoVal with zigzag heads.
+#   python train_locoval.py --config configs/train_locoval_jagged.yaml
+real_paths: [demo/demo_tracks.npz, ../shared/data/eth_ucy/zara1/train/crowds_zara03_train.txt,
+             ../shared/data/eth_ucy/zara1/train/uni_examples_train.txt]
+poses: out/demo_poses_filtered.npz
+eth_ucy: ../shared/data/eth_ucy
+p_jagged: 0.2
+cache: out/locoval_pairs_jagged.npz
+out_dir: out/locoval_jagged
