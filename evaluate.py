@@ -372,27 +372,27 @@ def extend_constant_velocity(pred, fps, seconds):
 
 def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0):
     """(metrics, scores (N, K) or None) of a checked predictions dict; with a LocoVal checkpoint
-    the metrics include the plausibility, ADE per score bin and the filter at each lambda_. Displacement metrics do not depend on time;
-    the LocoVal does: with `true_fps` the paths are scored on their real time axis and, where they
-    then cover less than the LocoVal's 4.8 s, continued at their last velocity (the `eth` scene:
-    12 rows are 2.88 s, not 4.8 s)."""
-    pred, gt, obs, fps = data["pred"].astype(np.float64), data["gt"].astype(np.float64), data["obs"], float(data["fps"])
-    _, _, err = displacement(pred, gt)
+    the metrics include the plausibility, ADE per score bin and the filter at each lambda_.
+    Displacement metrics do not depend on time; motion primitives and the LocoVal do: with
+    `true_fps` they use the real time axis and, where the paths then cover less than the LocoVal's
+    4.8 s, continue them at their last velocity (the `eth` scene: 12 rows are 2.88 s, not 4.8 s)."""
+    pred, gt, obs = data["pred"].astype(np.float64), data["gt"].astype(np.float64), data["obs"]
+    fps = true_fps or float(data["fps"])                       # the real time axis
+    ade, _, err = displacement(pred, gt)
     out = {"samples": int(len(pred)), "heads": int(pred.shape[1]),
            **trajectory_metrics(pred, gt), "per_step_error": err.mean((0, 1)).tolist()}
     full_gt = np.concatenate([obs[:, -1:], gt], 1)
     full_pred = np.concatenate([np.repeat(obs[:, None, -1:], pred.shape[1], 1), pred], 2)
-    prim_gt, prim_pred = motion_primitives(full_gt, true_fps or fps), motion_primitives(full_pred, true_fps or fps)
+    prim_gt, prim_pred = motion_primitives(full_gt, fps), motion_primitives(full_pred, fps)
     out["chi_square"] = {k: chi_square(prim_gt[k], prim_pred[k], b) for k, b in PRIMITIVE_BINS.items()}
     if locoval:
         from common.locoval import load_locoval, score_predictions
         t = lambda a: None if a is None else torch.as_tensor(a, dtype=torch.float32)
-        fps_l = true_fps or fps
-        pred_l = extend_constant_velocity(pred, fps_l, 4.8) if true_fps else pred
+        pred_l = extend_constant_velocity(pred, fps, HORIZON) if true_fps else pred
         with torch.no_grad():
-            scores = score_predictions(load_locoval(locoval), t(obs), t(pred_l), fps_l, t(data.get("obs_pose"))).numpy()
+            scores = score_predictions(load_locoval(locoval), t(obs), t(pred_l), fps, t(data.get("obs_pose"))).numpy()
         out["plausibility_mean"] = float(scores.mean())
-        out["ade_by_plausibility"] = binned_ade(scores, displacement(pred, gt)[0])
+        out["ade_by_plausibility"] = binned_ade(scores, ade)
         out["filter"] = [filter_report(pred, gt, scores, lam) for lam in lambdas]
         return out, scores
     return out, None

@@ -38,6 +38,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
+import evaluate
 from common.config import load_config, save_config
 from common.htp import build_model, load_windows, make_inputs, predict, rotate_inputs, validity_masks
 from common.io import DataError, atomic_torch_save, atomic_write_text, load_torch, seed_everything
@@ -140,9 +141,7 @@ def split_metrics(model, w, cfg, locoval=None):
     predictions (W, K, Tp, 2); scores (W, K) or None)."""
     obs_frames = cfg.obs_frames or cfg.obs_len
     pred = predict(model, w, obs_frames)                          # (W, K, Tp, 2)
-    d = np.linalg.norm(pred - w["pred"][:, None], axis=-1)         # (W, K, Tp)
-    out = {"ADE": float(d.mean()), "FDE": float(d[..., -1].mean()),
-           "minADE": float(d.mean(-1).min(1).mean()), "minFDE": float(d[..., -1].min(1).mean())}
+    out = evaluate.trajectory_metrics(pred, w["pred"])
     if locoval is not None:
         t = lambda a: torch.as_tensor(a, dtype=torch.float32)
         pose = t(w["obs_pose"][:, -obs_frames:]) if "obs_pose" in w else None
@@ -235,7 +234,6 @@ def train(cfg):
 
 def test_metrics(model, model_cfg, locoval):
     """Test-split metrics of a trained model, with the LocoVal filter at lambda_ when scored."""
-    import evaluate
     w = load_windows(model_cfg.data, "test", model_cfg.obs_len, model_cfg.pred_len, model_cfg.fps, model_cfg.format)
     out, pred, scores = split_metrics(model, w, model_cfg, locoval)
     if scores is not None:

@@ -24,7 +24,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from common.io import DataError
+from common.io import DataError, load_torch
 from common.readers import read_source
 from common.windows import build_windows
 
@@ -149,7 +149,6 @@ def build_model(cfg):
 
 def load_htp(path):
     """(model in eval mode, checkpoint dict) of a train_htp.py checkpoint."""
-    from common.io import load_torch
     ck = load_torch(path)
     if not isinstance(ck, dict) or ck.get("kind") != "htp":
         raise DataError(f"{path}: not an HTP checkpoint (made by train_htp.py)")
