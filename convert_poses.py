@@ -37,7 +37,7 @@ from tqdm import tqdm
 from common.config import load_config, save_config
 from common.io import DataError, atomic_write_text, seed_everything
 from common.kinematics import forward_kinematics, mat_to_quat
-from common.readers import read_source
+from common.readers import SPLITS, read_source
 from common.schema import save
 from common.skeletons import (IDX, LR, SMPL24, SMPL24_PARENTS, TEMPLATE_OFFSETS, body_forward,
                               derive_missing, map_to_smpl)
@@ -48,6 +48,8 @@ class Config:
     input: str = "demo/demo_tracks.npz"   # source file (or folder for ETH/UCY)
     format: str = "auto"                  # see common.readers.read_source
     split: str = ""                       # split for sources that carry none ('' = from folder)
+    scene_splits: tuple = ()              # "scene=split" items: those scenes' rows get that split
+                                          # (e.g. held-out clips of a folder of BVH files)
     out: str = "out/demo_poses.npz"
     swap_fix: bool = True
     swap_margin: float = 0.1              # m: a limb is swapped when its children lie this far on
@@ -181,6 +183,13 @@ def fit_skeleton(target, person_index, n_persons, weights, cfg):
 # ---------------------------------------------------------------- main
 def convert(cfg):
     tracks = read_source(cfg.input, cfg.format, cfg.split or None)
+    for item in cfg.scene_splits:
+        scene, _, split = str(item).partition("=")
+        rows = tracks["scene"] == scene
+        if split not in SPLITS or not rows.any():
+            raise DataError(f"{cfg.input}: scene_splits item '{item}' is not 'scene=split' (split one of {SPLITS}) "
+                            f"of a scene in the source (scenes: {sorted(set(tracks['scene'].tolist()))})")
+        tracks["split"] = np.where(rows, split, tracks["split"])
     fmt = str(tracks["joint_format"])
     if "joints" not in tracks or fmt == "none":
         raise DataError(f"{cfg.input}: the source has no 3D joints to convert")

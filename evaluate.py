@@ -39,9 +39,7 @@ from tqdm import tqdm
 from common.config import load_config, save_config
 from common.io import DataError, atomic_save_npz, atomic_write_text, read_npz, seed_everything
 from common.humanoid import CONTROL_HZ, HumanoidEnv, InitialStates
-from common.trajectories import FPS, POINTS, GeneratorConfig, generate, heading_change, mean_speed
-
-HORIZON = (POINTS - 1) / FPS            # 4.8 s
+from common.trajectories import FPS, HORIZON, POINTS, GeneratorConfig, generate, heading_change, mean_speed
 
 
 # ---------------------------------------------------------------- case files
@@ -63,12 +61,12 @@ def check_cases(data, path):
 
 @dataclasses.dataclass
 class CasesConfig:
-    source: str = "generator"        # generator | eth_ucy | tracks
-    data: str = ""                   # eth_ucy root folder, or a tracks/poses .npz
+    source: str = "generator"        # generator | eth_ucy | tracks | predictions
+    data: str = ""                   # eth_ucy root folder, a tracks/poses .npz, or a predictions .npz
     scenes: tuple = ("hotel", "univ", "zara1", "zara2")
     split: str = "test"
     max_per_scene: int = 500         # random subset of each scene's windows (0 = all)
-    n: int = 200                     # generator cases
+    n: int = 200                     # generator cases; predictions: random heads (0 = all)
     speed_min: float = 0.3           # generator: accepted mean speed range [m/s]
     speed_max: float = 2.0
     max_turn_deg: float = 90.0       # generator: accepted heading change over 4.8 s
@@ -111,8 +109,21 @@ def build_cases(cfg):
                "scene": cat["scene"]}
         if "obs_pose" in cat and cat["obs_pose_valid"][:, -1].all():
             out["pose"] = cat["obs_pose"][:, -1]
+    elif cfg.source == "predictions":        # a predictor's heads as cases (hard negatives, train_locoval)
+        from common.locoval import inputs_from_predictions
+        d = check_predictions(read_npz(cfg.data), cfg.data)
+        t = lambda k: torch.as_tensor(d[k], dtype=torch.float32) if k in d else None
+        tau, vel, j0 = inputs_from_predictions(t("obs"), t("pred"), float(d["fps"]), t("obs_pose"))
+        out = {"trajectory": tau.flatten(0, 1).numpy().astype(np.float64), "velocity": vel.flatten(0, 1).numpy()}
+        keep = np.arange(len(out["trajectory"]))
+        if j0 is not None:
+            out["pose"] = j0.flatten(0, 1).numpy()
+            keep = keep[np.abs(out["pose"]).sum((1, 2)) > 0]        # heads of samples with a last pose
+        if cfg.n and len(keep) > cfg.n:
+            keep = np.sort(rng.choice(keep, cfg.n, replace=False))
+        out = {k: v[keep] for k, v in out.items()}
     else:
-        raise DataError(f"unknown case source '{cfg.source}' (generator, eth_ucy, tracks)")
+        raise DataError(f"unknown case source '{cfg.source}' (generator, eth_ucy, tracks, predictions)")
     out["trajectory"] = out["trajectory"][:, :1] + cfg.scale * (out["trajectory"] - out["trajectory"][:, :1])
     out["velocity"] = cfg.scale * out["velocity"]
     return check_cases(out, cfg.out)
@@ -361,21 +372,12 @@ def compute_metrics(cfg):
     return {"predictions": cfg.predictions, **out}
 
 
-def extend_constant_velocity(pred, fps, seconds):
-    """pred (..., T, 2) at fps -> (..., T', 2) covering at least `seconds`, continued at the
-    velocity of its last step."""
-    T = pred.shape[-2]
-    extra = max(0, int(np.ceil(seconds * fps - T - 1e-9)))
-    step = pred[..., -1:, :] - pred[..., -2:-1, :]
-    return np.concatenate([pred, pred[..., -1:, :] + step * np.arange(1, extra + 1)[:, None]], -2)
-
-
 def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0):
     """(metrics, scores (N, K) or None) of a checked predictions dict; with a LocoVal checkpoint
     the metrics include the plausibility, ADE per score bin and the filter at each lambda_.
     Displacement metrics do not depend on time; motion primitives and the LocoVal do: with
-    `true_fps` they use the real time axis and, where the paths then cover less than the LocoVal's
-    4.8 s, continue them at their last velocity (the `eth` scene: 12 rows are 2.88 s, not 4.8 s)."""
+    `true_fps` they use the real time axis (the `eth` scene: 12 rows are 2.88 s, not 4.8 s; the
+    LocoVal continues paths shorter than its 4.8 s at their last velocity)."""
     pred, gt, obs = data["pred"].astype(np.float64), data["gt"].astype(np.float64), data["obs"]
     fps = true_fps or float(data["fps"])                       # the real time axis
     ade, _, err = displacement(pred, gt)
@@ -385,12 +387,12 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0):
     full_pred = np.concatenate([np.repeat(obs[:, None, -1:], pred.shape[1], 1), pred], 2)
     prim_gt, prim_pred = motion_primitives(full_gt, fps), motion_primitives(full_pred, fps)
     out["chi_square"] = {k: chi_square(prim_gt[k], prim_pred[k], b) for k, b in PRIMITIVE_BINS.items()}
+    out["mean_speed"] = {"pred": float(prim_pred["speed"].mean()), "gt": float(prim_gt["speed"].mean())}
     if locoval:
         from common.locoval import load_locoval, score_predictions
         t = lambda a: None if a is None else torch.as_tensor(a, dtype=torch.float32)
-        pred_l = extend_constant_velocity(pred, fps, HORIZON) if true_fps else pred
         with torch.no_grad():
-            scores = score_predictions(load_locoval(locoval), t(obs), t(pred_l), fps, t(data.get("obs_pose"))).numpy()
+            scores = score_predictions(load_locoval(locoval), t(obs), t(pred), fps, t(data.get("obs_pose"))).numpy()
         out["plausibility_mean"] = float(scores.mean())
         out["ade_by_plausibility"] = binned_ade(scores, ade)
         out["filter"] = [filter_report(pred, gt, scores, lam) for lam in lambdas]
@@ -476,16 +478,36 @@ class TableConfig:
     names: tuple = ()                          # their row names (default: the file names)
     title: str = ""
     row_label: str = "scene"                   # the first column's name
+    kind: str = "filter"                       # filter (per lambda_) | motion (speed, chi-square)
     mean: bool = True                          # add the mean over the files
     out: str = "out/table.md"
     seed: int = 0
 
 
+FILTER_KEYS = ["ADE", "FDE", "minADE", "minFDE", "rejected_ADE", "rejected_FDE", "rejected_share"]
+
+
+def table_rows(r, kind):
+    """[(setting, values)] of one metrics file: per filter lambda_ (kind 'filter'), or one row of
+    displacement, mean step speed, motion-primitive chi-square and plausibility (kind 'motion')."""
+    if kind == "motion":
+        return [("", [r[k] for k in FILTER_KEYS[:4]] + [r["mean_speed"]["pred"], r["mean_speed"]["gt"]]
+                 + [r["chi_square"][k] for k in PRIMITIVE_BINS] + [r.get("plausibility_mean", np.nan)])]
+    return [("no filter", [r[k] for k in FILTER_KEYS[:4]] + [np.nan] * 3)] + [
+        (f"filter λ={fr['lambda']:g}", [fr[k] for k in FILTER_KEYS]) for fr in r.get("filter", [])]
+
+
 def metrics_table(cfg):
-    """Markdown: per file and the mean, ADE/FDE and minADE/minFDE, then per lambda_ of the filter
-    the same with the filter and the rejected heads' ADE/FDE (seed Table 14 shape)."""
+    """Markdown of metrics files (evaluate.py metrics). kind 'filter': per name, ADE/FDE and
+    minADE/minFDE, then per lambda_ of the filter the same with the filter and the rejected heads'
+    ADE/FDE (seed Table 14 shape); kind 'motion': per name, displacement, mean step speed of the
+    heads and the ground truth, chi-square of the motion primitives, mean LocoVal score. Files that
+    share a name are seeds of one row: mean ± std over them; the `mean` row averages the names per
+    seed first."""
     if not cfg.metrics:
         raise DataError("table: give --metrics [a.json, b.json, ...]")
+    if cfg.kind not in ("filter", "motion"):
+        raise DataError(f"table: unknown kind '{cfg.kind}' (filter, motion)")
     rows = []
     for path in cfg.metrics:
         if not os.path.isfile(path):
@@ -495,23 +517,42 @@ def metrics_table(cfg):
     names = list(cfg.names) or [os.path.basename(p).split(".")[0] for p in cfg.metrics]
     if len(names) != len(rows):
         raise DataError(f"table: {len(names)} names for {len(rows)} metrics files")
-    keys = ["ADE", "FDE", "minADE", "minFDE", "rejected_ADE", "rejected_FDE", "rejected_share"]
-    def settings(r):                                      # (setting, values) of one metrics file
-        yield "no filter", [r[k] for k in keys[:4]] + [np.nan] * 3
-        for fr in r.get("filter", []):
-            yield f"filter λ={fr['lambda']:g}", [fr[k] for k in keys]
-    per_file = [list(settings(r)) for r in rows]
-    lines = ([cfg.title, ""] if cfg.title else []) + [
-        f"| {cfg.row_label} | setting | ADE | FDE | minADE | minFDE | rejected ADE | rejected FDE | rejected heads |",
-        "|" + " --- |" * 9]
-    fmt = lambda v: [("—" if np.isnan(x) else f"{x:.3f}") for x in v[:6]] + ["—" if np.isnan(v[6]) else f"{100 * v[6]:.1f} %"]
+    groups = {}                                           # name -> [rows of each seed]
+    for name, r in zip(names, rows):
+        groups.setdefault(name, []).append(table_rows(r, cfg.kind))
+    labels = [s for s, _ in next(iter(groups.values()))[0]]
+    if any([s for s, _ in f] != labels for g in groups.values() for f in g):
+        raise DataError("table: the metrics files were made with different filter lambdas")
+    values = {n: np.array([[v for _, v in f] for f in g], float) for n, g in groups.items()}  # (S, rows, cols)
+    seeds = {len(v) for v in values.values()}
+    if cfg.mean and len(values) > 1 and len(seeds) == 1:
+        values["mean"] = np.mean(list(values.values()), 0)   # per seed, the mean over names
+    spread = max(len(v) for v in values.values()) > 1
+    if cfg.kind == "motion":
+        head = (f"| {cfg.row_label} | ADE | FDE | minADE | minFDE | head speed [m/s] | ground-truth speed [m/s] "
+                "| χ² speed | χ² acceleration | χ² heading rate | mean LocoVal score |")
+        percent = []
+    else:
+        head = (f"| {cfg.row_label} | setting | ADE | FDE | minADE | minFDE | rejected ADE | rejected FDE "
+                "| rejected heads |")
+        percent = [6]
+    lines = ([cfg.title, ""] if cfg.title else []) + [head, "|" + " --- |" * head.count(" |")]
+
+    def fmt(m, s, pct=False):
+        if np.isnan(m):
+            return "—"
+        k = 100 if pct else 1
+        text = f"{k * m:.1f}" if pct else f"{m:.3f}"
+        return text + ((f" ± {k * s:.1f}" if pct else f" ± {s:.3f}") if spread else "") + (" %" if pct else "")
     with warnings.catch_warnings():                       # all-NaN columns (no rejected heads)
         warnings.simplefilter("ignore", RuntimeWarning)
-        mean = [(name, list(np.nanmean(np.array([f[i][1] for f in per_file], float), 0)))
-                for i, (name, _) in enumerate(per_file[0])] if cfg.mean and len({len(f) for f in per_file}) == 1 else []
-    for scene, sets in list(zip(names, per_file)) + ([("mean", mean)] if mean else []):
-        for setting, v in sets:
-            lines.append(f"| {scene} | {setting} | " + " | ".join(fmt(v)) + " |")
+        for name, v in values.items():
+            m, s = np.nanmean(v, 0), np.nanstd(v, 0)      # (rows, cols)
+            for i, setting in enumerate(labels):
+                cells = [fmt(m[i, j], s[i, j], j in percent) for j in range(m.shape[1])]
+                lines.append(f"| {name} | " + (f"{setting} | " if setting else "") + " | ".join(cells) + " |")
+    if spread:
+        lines += ["", f"Mean ± std over {'/'.join(str(n) for n in sorted(seeds))} seeds per row."]
     return "\n".join(lines) + "\n"
 
 

@@ -2,10 +2,15 @@
 # The README's result tables, each from its own command (outputs in out/tables/, tables in results/).
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20), 3 seeds
 #   bash run_tables.sh demo_ablations   meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
+#   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
+#                                 against the committed, the jagged-path and the hard-negative LocoVal:
+#                                 head speed and motion-primitive chi-square (needs `demo` first; ~1 h)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
 #                                 leave-one-out split (alpha = 0)
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
+#   bash run_tables.sh cmu        AMASS-style mocap (seed B.1 / Table 8) on the CMU clips: 30 fps,
+#                                 12 + 30 frames, 20 heads, EmLoco vs alpha = 0 with the filter, 3 seeds
 #   bash run_tables.sh readme     copy results/*.md into README.md between its table markers
 # (demo and eth_ucy end with `readme` too, so the README always shows what the commands wrote)
 # lambda_: the seed's 0.75 / 0.8 / 0.85, and 0.5 / 0.4, in the range our LocoVal's scores take
@@ -16,7 +21,10 @@ set -euo pipefail
 cd "$(dirname "$0")"
 PY=${PYTHON:-python}
 ETH_UCY=${ETH_UCY:-../shared/data/eth_ucy}
+CMU_MOCAP=${CMU_MOCAP:-../shared/data/cmu_mocap}
 ALPHA=${ALPHA:-1}                       # the chosen EmLoco weight (see results/demo_alpha.md)
+ROUNDS=${ROUNDS:-3}                     # demo_exploit: hard-negative rounds
+SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot: the seeds trained (one predictor per seed and split)
 mkdir -p out/tables results
 
 demo() {
@@ -39,6 +47,52 @@ demo_ablations() {
     cp out/tables/demo_momentary/table.md results/demo_momentary.md
 }
 
+demo_exploit() {
+    [ -f "out/tables/demo_k20/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
+    $PY train_locoval.py --config configs/train_locoval_jagged.yaml           # + 20 % jagged paths
+    $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
+        --locoval out/locoval_jagged/locoval_traj_vel_pose.pt --sweep-dir out/exp_jagged_k20
+    # hard-negative loop: each round labels the last EmLoco predictor's own train-split heads
+    # (seed 0, 3,000 heads) by rollouts, adds them to the LocoVal's pairs and retrains both
+    local prev=out/exp_jagged_k20 cases=() r
+    mkdir -p out/exp_hard
+    for r in $(seq 1 "$ROUNDS"); do
+        $PY evaluate.py htp --checkpoint "$prev/alpha${ALPHA}_seed0.pt" --split train --out "out/exp_hard/pred_train_r$r.npz"
+        $PY evaluate.py cases --source predictions --data "out/exp_hard/pred_train_r$r.npz" --n 3000 --seed $((4 + r)) \
+            --out "out/exp_hard/hard_r$r.npz"
+        cases+=("out/exp_hard/hard_r$r.npz")
+        $PY train_locoval.py --config configs/train_locoval_hard.yaml --hard-cases "[$(IFS=,; echo "${cases[*]}")]" \
+            --out-dir "out/locoval_hard$r"
+        $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
+            --locoval "out/locoval_hard$r/locoval_traj_vel_pose.pt" --sweep-dir "out/exp_hard${r}_k20"
+        prev="out/exp_hard${r}_k20"
+    done
+    local last="hard$ROUNDS" names=() bases=() runs=("alpha = 0:out/tables/demo_k20/alpha0"
+        "alpha = $ALPHA (committed LocoVal):out/tables/demo_k20/alpha$ALPHA"
+        "alpha = $ALPHA (jagged-path LocoVal):out/exp_jagged_k20/alpha$ALPHA")
+    for r in $(seq 1 "$ROUNDS"); do runs+=("alpha = $ALPHA (hard negatives round $r):out/exp_hard${r}_k20/alpha$ALPHA"); done
+    local judges="committed:checkpoints/locoval_traj_vel_pose.pt $last:out/locoval_$last/locoval_traj_vel_pose.pt"
+    for run in "${runs[@]}"; do
+        for seed in 0 1 2; do
+            local base="${run#*:}_seed$seed" judge
+            $PY evaluate.py htp --checkpoint "$base.pt" --out "$base.pred.npz"
+            for judge in $judges; do
+                $PY evaluate.py metrics --predictions "$base.pred.npz" --locoval "${judge#*:}" --out "$base.metrics_${judge%%:*}.json"
+            done
+            names+=("${run%%:*}"); bases+=("$base")
+        done
+    done
+    for judge in committed "$last"; do
+        local files=() base
+        for base in "${bases[@]}"; do files+=("$base.metrics_$judge.json"); done
+        $PY evaluate.py table --kind motion --row-label predictor --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
+            --names "[$(IFS=,; echo "${names[*]}")]" --out "out/tables/demo_exploit_$judge.md" \
+            --title "Demo test split, K = 20, 60 epochs, seeds 0-2; mean LocoVal score by the $judge pose LocoVal"
+    done
+    { cat out/tables/demo_exploit_committed.md; echo; echo "The same predictors scored by the last (round $ROUNDS) hard-negative LocoVal:"; echo;
+      grep '^|' "out/tables/demo_exploit_$last.md"; } > results/demo_exploit.md
+}
+
 check_eth_ucy() {
     [ -d "$ETH_UCY" ] || { echo "run_tables: ETH/UCY not found at $ETH_UCY (set ETH_UCY=...)"; exit 1; }
 }
@@ -47,32 +101,66 @@ eth_ucy_zero_shot() {
     check_eth_ucy
     local names=() files=()
     for scene in eth hotel univ zara1 zara2; do
-        local out=out/tables/eth_ucy/$scene
-        mkdir -p "$out"
-        $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" --out "$out/htp.pt"
-        $PY evaluate.py htp --checkpoint "$out/htp.pt" --out "$out/pred.npz"
-        # eth: its rows are 0.24 s apart, not 0.4 s (README, "ETH/UCY"): the LocoVal scores its
-        # predictions on the real time axis (true fps 25 / 6), continued at constant velocity to 4.8 s
-        local true_fps=0
-        [ "$scene" = eth ] && true_fps=4.1666667
-        $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval checkpoints/locoval_traj_vel.pt \
-            --lambdas "[0.75, 0.8, 0.85, 0.5, 0.4]" --true-fps "$true_fps" --figures "$out/figures" \
-            --figure-lambda 0.5 --out "$out/metrics.json"
-        names+=("$scene"); files+=("$out/metrics.json")
+        for seed in $SEEDS; do
+            local out=out/tables/eth_ucy/$scene/seed$seed
+            mkdir -p "$out"
+            # --resume: a finished run is picked up as it is (delete out/tables/eth_ucy to retrain)
+            $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" --seed "$seed" \
+                --out "$out/htp.pt" --resume true
+            $PY evaluate.py htp --checkpoint "$out/htp.pt" --out "$out/pred.npz"
+            # eth: its rows are 0.24 s apart, not 0.4 s (README, "ETH/UCY"): the LocoVal scores its
+            # predictions on the real time axis (true fps 25 / 6), continued at constant velocity to 4.8 s
+            local true_fps=0 figures=()
+            [ "$scene" = eth ] && true_fps=4.1666667
+            [ "$seed" = 0 ] && figures=(--figures "$out/figures" --figure-lambda 0.5)
+            $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval checkpoints/locoval_traj_vel.pt \
+                --lambdas "[0.75, 0.8, 0.85, 0.5, 0.4]" --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics.json"
+        done
+    done
+    # the table: every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
+    for scene in eth hotel univ zara1 zara2; do
+        for seed in ${SEEDS_TABLE:-$SEEDS}; do
+            names+=("$scene"); files+=("out/tables/eth_ucy/$scene/seed$seed/metrics.json")
+        done
     done
     local IFS=,
     $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out results/eth_ucy_zero_shot.md \
-        --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal"
+        --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal; mean ± std over seeds ${SEEDS_TABLE:-$SEEDS}"
 }
 
 eth_ucy_emloco() {
     check_eth_ucy
+    local scene
     for scene in zara1 hotel; do
+        local dir="out/tables/eth_ucy_emloco_$scene"
+        # --resume: finished runs are picked up as they are (delete the folder to retrain)
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval checkpoints/locoval_traj_vel.pt --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
-            --sweep-dir "out/tables/eth_ucy_emloco_$scene"
-        cp "out/tables/eth_ucy_emloco_$scene/table.md" "results/eth_ucy_emloco_$scene.md"
+            --sweep-dir "$dir" --resume true
+        cp "$dir/table.md" "results/eth_ucy_emloco_$scene.md"
+        # head speed and motion primitives of the same checkpoints (is the gain an exploit?)
+        local names=() files=() a seed
+        for a in 0 "$ALPHA"; do
+            for seed in 0 1 2; do
+                $PY evaluate.py htp --checkpoint "$dir/alpha${a}_seed$seed.pt" --out "$dir/alpha${a}_seed$seed.pred.npz"
+                $PY evaluate.py metrics --predictions "$dir/alpha${a}_seed$seed.pred.npz" \
+                    --locoval checkpoints/locoval_traj_vel.pt --out "$dir/alpha${a}_seed$seed.metrics.json"
+                names+=("alpha = $a"); files+=("$dir/alpha${a}_seed$seed.metrics.json")
+            done
+        done
+        $PY evaluate.py table --kind motion --row-label predictor --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
+            --names "[$(IFS=,; echo "${names[*]}")]" --out "results/eth_ucy_emloco_${scene}_motion.md" \
+            --title "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the traj_vel LocoVal"
     done
+}
+
+cmu() {
+    [ -d "$CMU_MOCAP" ] || { echo "run_tables: CMU clips not found at $CMU_MOCAP (set CMU_MOCAP=...)"; exit 1; }
+    # one clip held out for test, one for validation; the others train (only 07_01, 08_09 and one
+    # window of 35_17 are long enough for a 1.4 s window; the 16_41 and 09_01 clips are not)
+    $PY convert_poses.py --input "$CMU_MOCAP" --scene-splits "[16_27=test, 02_03=val]" --out out/cmu_poses.npz
+    $PY train_htp.py --config configs/htp_cmu.yaml --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu
+    cp out/tables/cmu/table.md results/cmu_mocap.md
 }
 
 readme() {   # README.md: the text between <!-- table:NAME --> and <!-- /table:NAME --> = results/NAME.md
@@ -93,10 +181,12 @@ EOF
 case "${1:-}" in
     demo) demo; readme ;;
     demo_ablations) demo_ablations; readme ;;
+    demo_exploit) demo_exploit; readme ;;
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
     eth_ucy_emloco) eth_ucy_emloco; readme ;;
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
-    all) demo; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
+    cmu) cmu; readme ;;
+    all) demo; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|demo_ablations|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {demo|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|all|readme}"; exit 2 ;;
 esac

@@ -55,6 +55,10 @@ class Config:
                                      # hard negatives an EmLoco-trained predictor would otherwise exploit
     p_dataset_pose: float = 0.5      # share of j0 from `poses` (when given)
     real_paths: tuple = ()           # tracks/poses .npz files or ETH/UCY folders/files (train split)
+    hard_cases: tuple = ()           # case files (e.g. an EmLoco predictor's train-split heads,
+                                     # `evaluate.py cases --source predictions`): labelled by
+                                     # rollouts too (cached per file) and added to the training
+                                     # pairs (source 'hard')
     poses: str = ""                  # converted poses .npz: j0 also from its train-split poses
     workers: int = 0
     hidden: tuple = (256, 256)
@@ -148,6 +152,36 @@ def build_cache(cfg):
         data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose,
                      f"{name}_source": source, **{f"{name}_{k}": v for k, v in out.items()}})
     atomic_save_npz(cfg.cache, **data)
+    return data
+
+
+def label_hard_cases(cfg, path, policy):
+    """Rollout labels of one hard case file, cached as <cache stem>_hard_<sha of its arrays>.npz
+    (recording the policy), so adding a file to `hard_cases` labels only that file."""
+    c = evaluate.check_cases(read_npz(path), path)
+    if "velocity" not in c or "pose" not in c:
+        raise DataError(f"{path}: hard cases need 'velocity' and 'pose' (the pose LocoVal's inputs)")
+    traj, vel, pose = c["trajectory"], c["velocity"], c["pose"]
+    digest = hashlib.sha256(b"".join(np.ascontiguousarray(a, np.float64).tobytes() for a in (traj, vel, pose)))
+    cache = f"{os.path.splitext(cfg.cache)[0]}_hard_{digest.hexdigest()[:16]}.npz"
+    if os.path.exists(cache) and str(read_npz(cache)["policy"]) == policy:
+        hard = read_npz(cache)
+    else:
+        out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, cfg.seed + 2_000_000)
+        hard = {"policy": np.asarray(policy), "traj": traj, "vel": vel, "pose": pose, **out}
+        atomic_save_npz(cache, **hard)
+    print(f"train_locoval: {len(traj)} hard cases of {path} ({cache}), success rate {hard['success'].mean():.3f}")
+    return hard
+
+
+def add_hard_cases(cfg, data):
+    """Append the labelled hard cases to the training pairs as source 'hard'."""
+    data = dict(data)
+    for path in cfg.hard_cases:
+        hard = label_hard_cases(cfg, path, str(data["policy"]))
+        for k in ("traj", "vel", "pose", *(k for k in hard if k not in ("policy", "traj", "vel", "pose"))):
+            data[f"train_{k}"] = np.concatenate([data[f"train_{k}"], np.asarray(hard[k]).astype(data[f"train_{k}"].dtype)])
+        data["train_source"] = np.concatenate([data["train_source"], np.full(len(hard["traj"]), "hard")])
     return data
 
 
@@ -304,6 +338,8 @@ def main(argv=None):
     if bad:
         raise DataError(f"unknown LocoVal variant(s) {sorted(bad)}; known: {list(VARIANTS)}")
     data = build_cache(cfg)
+    if cfg.hard_cases:
+        data = add_hard_cases(cfg, data)
     source = data["train_source"]
     rng = np.random.default_rng(cfg.seed)
     val_mask = np.zeros(len(source), bool)

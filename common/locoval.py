@@ -14,11 +14,13 @@ The official code divides by the first step, which is zero for a standing start.
 Variants: 'traj' (tau_f only), 'traj_vel' (+ v_root0; for data without poses, e.g. ETH/UCY),
 'traj_vel_pose' (+ j0, SMPL-24 pelvis-relative joints).
 """
+import math
+
 import torch
 from torch import nn
 
 from common.io import DataError, load_torch
-from common.trajectories import POINTS
+from common.trajectories import HORIZON, POINTS
 
 VARIANTS = ("traj", "traj_vel", "traj_vel_pose")
 LEFT_HIP, RIGHT_HIP, LEFT_SHOULDER, RIGHT_SHOULDER = 1, 2, 16, 17
@@ -68,17 +70,25 @@ def inputs_from_predictions(obs, pred, fps, obs_pose=None):
 
     obs (B, To, 2), pred (B, K, T, 2) at `fps`, obs_pose (B, To, 24, 3) or None ->
     tau_f (B, K, 13, 2): the last observed position, then the prediction at 0.4, ..., 4.8 s
-    (linearly resampled when fps != 2.5; a horizon under 4.8 s is an error), v_root0 (B, K, 2)
+    (linearly resampled when fps != 2.5; a horizon under 4.8 s is continued at its mean velocity
+    over its last 0.4 s, e.g. 1 s mocap futures or the `eth` scene on its real time axis; one
+    frame's step at 30 fps would let a predictor steer the whole continuation with its last
+    point), v_root0 (B, K, 2)
     from the last two observed positions, j0 (B, K, 24, 3) the last observed pose. New tensors:
     nothing shared is edited in place (the official code corrupts the pose across heads so)."""
     B, K, T, _ = pred.shape
-    if T / fps < 4.8 - 1e-6:
-        raise ValueError(f"predictions cover {T / fps:.2f} s; the LocoVal needs 4.8 s")
     start = obs[:, -1]                                               # (B, 2)
     full = torch.cat([start[:, None, None].expand(B, K, 1, 2), pred], 2)   # (B, K, T + 1, 2)
-    if abs(fps - 2.5) > 1e-9 or T != POINTS - 1:
+    extra = max(0, math.ceil(HORIZON * fps - T - 1e-6))
+    if extra:              # continued at the mean velocity of its last 0.4 s (one LocoVal step)
+        back = min(0.4 * fps, T)                                     # frames
+        lo = int(math.floor(T - back)); a = (T - back) - lo
+        earlier = full[:, :, lo] * (1 - a) + full[:, :, min(lo + 1, T)] * a
+        step = ((full[:, :, -1] - earlier) / back)[:, :, None]        # per frame (B, K, 1, 2)
+        full = torch.cat([full, full[:, :, -1:] + step * torch.arange(1, extra + 1, dtype=pred.dtype)[:, None]], 2)
+    if abs(fps - 2.5) > 1e-9 or full.shape[2] != POINTS:
         pos = torch.arange(1, POINTS, dtype=pred.dtype) * 0.4 * fps   # sample indices in `full`
-        lo = pos.floor().long().clamp(max=T - 1)
+        lo = pos.floor().long().clamp(max=full.shape[2] - 2)
         a = (pos - lo)[:, None]
         full = torch.cat([full[:, :, :1], full[:, :, lo] * (1 - a) + full[:, :, lo + 1] * a], 2)
     v = ((obs[:, -1] - obs[:, -2]) * fps)[:, None].expand(B, K, 2)

@@ -19,7 +19,7 @@ from collections import Counter
 
 import numpy as np
 
-from common.io import DataError
+from common.io import DataError, read_npz
 from common.kinematics import Y_UP_TO_Z_UP, axis_rotation, forward_kinematics, quat_to_mat
 from common.schema import check, load
 from common.skeletons import (DEEPMIMIC_MOTION_DOFS, DEEPMIMIC_OFFSETS, DEEPMIMIC_PARENTS,
@@ -323,6 +323,69 @@ def read_bvh(path, split=None, units="auto", skip_first=True):
                        path=path)
 
 
+def read_bvh_folder(path, split=None):
+    """Every .bvh clip of a folder (sorted by name), one person and one scene (the file name) each."""
+    files = sorted(f for f in os.listdir(path) if f.lower().endswith(".bvh"))
+    if not files:
+        raise DataError(f"{path}: no .bvh files in this folder")
+    return concat_tracks([read_bvh(os.path.join(path, f), split) for f in files], path)
+
+
+# ---------------------------------------------------------------- AMASS
+AMASS_BODY_JOINTS = 22               # SMPL / SMPL-H / SMPL-X: the first 22 rotations are the body's
+
+
+def axis_angle_to_mat(r):
+    """(..., 3) axis-angle -> (..., 3, 3)."""
+    angle = np.linalg.norm(r, axis=-1, keepdims=True)
+    axis = r / np.maximum(angle, 1e-12)
+    return quat_to_mat(np.concatenate([np.cos(angle / 2), axis * np.sin(angle / 2)], -1))
+
+
+def read_amass(path, split=None):
+    """An AMASS .npz (`poses` (T, 3 x joints) axis-angle in SMPL joint order, `trans` (T, 3),
+    `mocap_framerate`), or a folder of them (one person and scene per file) -> tracks of SMPL-24
+    joints. No SMPL model file: the joints are the forward kinematics of the 22 body rotations on the
+    project's SMPL-topology template skeleton (common/skeletons.py; the hands follow the wrists), so
+    bone lengths are the template's, not the subject's (`betas` are not used); the root is `trans`.
+    AMASS is z-up, as the project's world."""
+    from common.skeletons import SMPL24_PARENTS, TEMPLATE_OFFSETS
+    if os.path.isdir(path):
+        files = sorted(f for f in os.listdir(path) if f.lower().endswith(".npz"))
+        if not files:
+            raise DataError(f"{path}: no .npz files in this folder")
+        return concat_tracks([read_amass(os.path.join(path, f), split) for f in files], path)
+    d = read_npz(path)
+    fps_key = next((k for k in ("mocap_framerate", "mocap_frame_rate") if k in d), None)
+    missing = [k for k in ("poses", "trans") if k not in d] + ([] if fps_key else ["mocap_framerate"])
+    if missing:
+        raise DataError(f"{path}: not an AMASS file, missing {missing}; found {sorted(d)}")
+    poses, trans = d["poses"].astype(np.float64), d["trans"].astype(np.float64)
+    T = len(poses)
+    if poses.ndim != 2 or poses.shape[1] < 3 * AMASS_BODY_JOINTS or poses.shape[1] % 3 or trans.shape != (T, 3) or T == 0:
+        raise DataError(f"{path}: 'poses' {poses.shape} / 'trans' {trans.shape}: expected (T, 3 x J >= 66) and (T, 3)")
+    if not (np.isfinite(poses).all() and np.isfinite(trans).all()):
+        raise DataError(f"{path}: NaN or inf in 'poses' or 'trans'")
+    rot = np.tile(np.eye(3), (T, 24, 1, 1))
+    rot[:, :AMASS_BODY_JOINTS] = axis_angle_to_mat(poses[:, :3 * AMASS_BODY_JOINTS].reshape(T, AMASS_BODY_JOINTS, 3))
+    native = TEMPLATE_OFFSETS[:, [1, 2, 0]]          # SMPL's rest frame: x left, y up, z forward
+    joints, _ = forward_kinematics(SMPL24_PARENTS, np.broadcast_to(native, (T, 24, 3)), rot, trans)
+    scene = os.path.splitext(os.path.basename(path))[0]
+    return make_tracks(np.zeros(T), np.arange(T), joints[:, 0, :2], scene, split or _split_of(path, "train"),
+                       float(d[fps_key]), "smpl24", joints, path=path)
+
+
+def is_amass(path):
+    """An .npz file, or a folder of them, whose (first) file has AMASS's `poses` and `trans`."""
+    if os.path.isdir(path):
+        files = sorted(f for f in os.listdir(path) if f.lower().endswith(".npz"))
+        return bool(files) and is_amass(os.path.join(path, files[0]))
+    try:
+        return {"poses", "trans"} <= set(read_npz(path))
+    except DataError:
+        return False
+
+
 # ---------------------------------------------------------------- DeepMimic clips
 def deepmimic_fk(frames):
     """DeepMimic motion frames (T, 44) -> joint positions (T, 18, 3) of LAYOUTS['deepmimic'],
@@ -382,12 +445,16 @@ def read_deepmimic_clip(path, split=None):
 # ---------------------------------------------------------------- dispatch
 def read_source(path, fmt="auto", split=None):
     """Read any supported source into tracks. fmt: auto | tracks | eth_ucy | trajnet | jta_ndjson
-    | jrdb_ndjson | jta_json | bvh | deepmimic."""
+    | jrdb_ndjson | jta_json | bvh | amass | deepmimic."""
     if not os.path.exists(path):
         raise DataError(f"{path}: file or folder not found")
     if fmt == "auto":
         ext = os.path.splitext(path)[1].lower()
         fmt = {".npz": "tracks", ".bvh": "bvh", ".json": "jta_json", ".ndjson": "trajnet"}.get(ext)
+        if (fmt == "tracks" or os.path.isdir(path)) and is_amass(path):
+            fmt = "amass"
+        if fmt is None and os.path.isdir(path) and any(f.lower().endswith(".bvh") for f in os.listdir(path)):
+            fmt = "bvh"
         if fmt is None and (os.path.isdir(path) or ext == ".txt"):
             with open(path if os.path.isfile(path) else os.devnull) as f:
                 fmt = "deepmimic" if f.read(64).lstrip().startswith("{") else "eth_ucy"
@@ -400,7 +467,8 @@ def read_source(path, fmt="auto", split=None):
         "jta_ndjson": lambda: read_ndjson(path, "jta", split),
         "jrdb_ndjson": lambda: read_ndjson(path, "jrdb", split),
         "jta_json": lambda: read_jta_json(path, split),
-        "bvh": lambda: read_bvh(path, split),
+        "bvh": lambda: read_bvh_folder(path, split) if os.path.isdir(path) else read_bvh(path, split),
+        "amass": lambda: read_amass(path, split),
         "deepmimic": lambda: read_deepmimic_clip(path, split),
     }
     if fmt not in readers:

@@ -12,6 +12,7 @@ import dataclasses
 import numpy as np
 
 FPS, POINTS = 2.5, 13            # 0.4 s apart, 4.8 s
+HORIZON = (POINTS - 1) / FPS     # 4.8 s
 
 
 @dataclasses.dataclass

@@ -6,7 +6,7 @@ import torch
 import evaluate
 import train_locoval
 from common.io import DataError, atomic_save_npz
-from common.locoval import VARIANTS, LocoVal, heading, load_locoval
+from common.locoval import VARIANTS, LocoVal, heading, inputs_from_predictions, load_locoval
 
 
 def _inputs(n=6, seed=0):
@@ -59,6 +59,26 @@ def test_gradient_reaches_tau_f_not_the_frozen_network(tmp_path):
     assert not model.training
 
 
+def test_inputs_resample_and_continue_short_horizons():
+    obs = torch.tensor([[[-1.0, 0.0], [0.0, 0.0]]])                     # (1, 2, 2) at 1 m/s (1 fps)
+    # 4.8 s at 2.5 fps: used as it is
+    pred = torch.cumsum(torch.full((1, 1, 12, 2), 0.4), 2)
+    tau, v, j0 = inputs_from_predictions(obs, pred, 2.5)
+    assert torch.allclose(tau[0, 0, 1:], pred[0, 0]) and j0 is None
+    # 1 s at 30 fps (mocap): resampled at 0.4 s, then continued at the mean velocity of its last 0.4 s
+    t = torch.arange(1, 31, dtype=torch.float32) / 30
+    pred = torch.stack([t, t ** 2], -1)[None, None]                     # (1, 1, 30, 2)
+    tau, v, _ = inputs_from_predictions(obs, pred, 30.0)
+    assert tau.shape == (1, 1, 13, 2) and torch.allclose(v, torch.tensor([[[30.0, 0.0]]]))
+    assert torch.allclose(tau[0, 0, 1], torch.tensor([0.4, 0.16]), atol=1e-5)      # inside the horizon
+    v_end = torch.tensor([1.0 - 0.6, 1.0 - 0.6 ** 2]) / 0.4                         # (p(1) - p(0.6)) / 0.4
+    assert torch.allclose(tau[0, 0, -1], pred[0, 0, -1] + v_end * (4.8 - 1.0), atol=1e-4)
+    # 2.88 s at 4.17 fps (eth on its real time axis), between frames
+    pred = torch.cumsum(torch.full((1, 1, 12, 2), 0.3), 2)
+    tau, _, _ = inputs_from_predictions(obs, pred, 25 / 6)
+    assert torch.allclose(tau[0, 0, -1], torch.full((2,), 0.3 * 4.8 * 25 / 6), atol=1e-4)
+
+
 def test_loading_checks_variant_and_kind(tmp_path):
     path = tmp_path / "lv.pt"
     torch.save({"kind": "locoval", "variant": "traj", "hidden": [256, 256], "model": LocoVal("traj").state_dict()}, path)
@@ -98,6 +118,13 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
     mtime = (tmp_path / "pairs.npz").stat().st_mtime
     train_locoval.main(args)                                        # reuses the labels
     assert (tmp_path / "pairs.npz").stat().st_mtime == mtime
+    # hard cases: labelled by rollouts (cached beside the pairs) and added to the training pairs
+    hard = tmp_path / "hard.npz"
+    atomic_save_npz(hard, trajectory=cache["test_traj"][:6], velocity=cache["test_vel"][:6],
+                    pose=cache["test_pose"][:6])
+    report = train_locoval.main(args + ["--hard-cases", f"[{hard}]", "--variants", "[traj]"])
+    assert report["pairs"] == 24 + 6 and len(list(tmp_path.glob("pairs_hard_*.npz"))) == 1
+    assert (tmp_path / "pairs.npz").stat().st_mtime == mtime                # base labels reused
     cases = tmp_path / "cases.npz"
     atomic_save_npz(cases, trajectory=cache["test_traj"], velocity=cache["test_vel"])
     out = evaluate.main(["score", "--checkpoint", str(tmp_path / "locoval_traj_vel.pt"),

@@ -79,6 +79,18 @@ def _predictions(n=4, k=3):
     return {"pred": pred, "gt": gt, "obs": obs, "fps": np.float64(2.5), "ids": np.arange(n)}
 
 
+def test_cases_from_predictions(tmp_path):
+    d = _predictions(n=4, k=3)
+    d["obs_pose"] = np.ones((4, 9, 24, 3)); d["obs_pose"][0] = 0          # sample 0: no last pose
+    atomic_save_npz(tmp_path / "p.npz", **d)
+    evaluate.main(["cases", "--source", "predictions", "--data", str(tmp_path / "p.npz"), "--n", "0",
+                         "--out", str(tmp_path / "c.npz")])
+    c = np.load(tmp_path / "c.npz")
+    assert c["trajectory"].shape == (3 * 3, 13, 2) and c["pose"].shape == (9, 24, 3)   # heads of samples 1-3
+    assert np.allclose(c["trajectory"][0, 0], d["obs"][1, -1]) and np.allclose(c["trajectory"][0, 1:], d["pred"][1, 0])
+    assert np.allclose(c["velocity"], 1.0)                                 # 0.4 m per 0.4 s on each axis
+
+
 def test_metrics_command_with_a_locoval(tmp_path):
     path = tmp_path / "p.npz"
     atomic_save_npz(path, **_predictions())
@@ -100,13 +112,19 @@ def test_metrics_command_with_a_locoval(tmp_path):
     rows = [r for r in table.splitlines() if r.startswith("| ")][2:]           # after header, rule
     assert len(rows) == 3 * 4 and rows[-4].startswith("| mean | no filter |")
     assert f"{out['ADE']:.3f}" in rows[0]
-
-
-def test_extend_constant_velocity():
-    pred = np.array([[0.0, 0.0], [1.0, 0.5], [2.0, 1.0]])          # 3 points at 2 fps = 1.5 s
-    out = evaluate.extend_constant_velocity(pred, 2.0, 2.5)        # -> 5 points, last step repeated
-    assert np.allclose(out, [[0, 0], [1, 0.5], [2, 1], [3, 1.5], [4, 2.0]])
-    assert evaluate.extend_constant_velocity(pred, 2.0, 1.0).shape == (3, 2)
+    # files sharing a name are seeds of one row: mean ± std over them
+    table = evaluate.main(["table", "--metrics", f"[{tmp_path / 'm.json'}, {tmp_path / 'm2.json'}]",
+                           "--names", "[a, a]", "--out", str(tmp_path / "t2.md")])
+    rows = [r for r in table.splitlines() if r.startswith("| ")][2:]
+    assert len(rows) == 4 and rows[0].startswith("| a | no filter |")
+    assert f"{out['ADE']:.3f} ± 0.000" in rows[0]                  # same ADE, different filter
+    assert "Mean ± std over 2 seeds" in table
+    # the motion kind: one row per name with speeds, chi-square and the score
+    table = evaluate.main(["table", "--metrics", f"[{tmp_path / 'm.json'}, {tmp_path / 'm2.json'}]",
+                           "--names", "[a, b]", "--kind", "motion", "--out", str(tmp_path / "t3.md")])
+    rows = [r for r in table.splitlines() if r.startswith("| ")]
+    assert len(rows) == 2 + 3 and rows[0].count(" |") == 11 and rows[2].count(" |") == 11
+    assert f"{out['mean_speed']['pred']:.3f}" in rows[2] and f"{out['chi_square']['speed']:.3f}" in rows[2]
 
 
 @pytest.mark.parametrize("case,msg", [("missing", "missing key"), ("shape", "expected \\(N, K, T, 2\\)"),

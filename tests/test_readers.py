@@ -3,9 +3,11 @@ import os
 import numpy as np
 import pytest
 
+import convert_poses
 from common.io import DataError
 from common.readers import (deepmimic_fk, load_deepmimic_frames, read_bvh, read_eth_ucy,
                             read_jta_json, read_ndjson, read_source, shipped_motion)
+from common.schema import load
 from common.skeletons import DEEPMIMIC_MOTION_DOFS, LAYOUTS
 from common.windows import build_windows
 from conftest import shared
@@ -146,6 +148,23 @@ def test_bvh_units_detected(tmp_path, scale, units):
     assert abs(float(t["fps"]) - 30) < 0.01
 
 
+def test_bvh_folder_one_person_and_scene_per_clip(tmp_path, chdir_repo):
+    for name, seed in (("a", 1), ("b", 2)):
+        (tmp_path / f"{name}.bvh").write_text(bvh_text(1.0, frames=5, seed=seed))
+    t = read_source(str(tmp_path))
+    assert sorted(set(t["scene"].tolist())) == ["a", "b"] and len(np.unique(t["person"])) == 2
+    assert len(t["frame"]) == 2 * 4                                  # frame 0 (T-pose) of each skipped
+    # convert_poses assigns held-out clips by scene
+    out = tmp_path / "poses.npz"
+    convert_poses.main(["--input", str(tmp_path), "--scene-splits", "[b=test]", "--fit-iters", "5",
+                        "--out", str(out)])
+    p = load(str(out), "poses")
+    assert set(p["split"][p["scene"] == "b"].tolist()) == {"test"}
+    assert set(p["split"][p["scene"] == "a"].tolist()) == {"train"}
+    with pytest.raises(DataError, match="scene_splits item 'c=test'"):
+        convert_poses.main(["--input", str(tmp_path), "--scene-splits", "[c=test]", "--out", str(out)])
+
+
 def test_bvh_bad_input(tmp_path):
     p = tmp_path / "other.bvh"
     p.write_text(bvh_text(1.0).replace("LeftToeBase", "LeftToe"))
@@ -154,6 +173,43 @@ def test_bvh_bad_input(tmp_path):
     p.write_text("HIERARCHY\nROOT Hips\n")
     with pytest.raises(DataError, match="not a BVH"):
         read_bvh(str(p))
+
+
+# ---------------------------------------------------------------- AMASS
+def write_amass(path, frames=6, seed=None, joints=52):
+    """An AMASS-format .npz (SMPL-H: 52 joints): z-up root orientation (+90 deg about x), walking +x."""
+    poses = np.zeros((frames, 3 * joints))
+    if seed is not None:
+        poses[:, 3:] = np.random.default_rng(seed).uniform(-0.5, 0.5, (frames, 3 * joints - 3))
+    poses[:, 0] = np.pi / 2
+    trans = np.stack([0.05 * np.arange(frames), np.zeros(frames), np.full(frames, 0.95)], -1)
+    np.savez(path, poses=poses, trans=trans, betas=np.zeros(16), gender="neutral", mocap_framerate=120.0)
+
+
+def test_amass_rest_pose_is_z_up(tmp_path):
+    from common.skeletons import IDX
+    write_amass(tmp_path / "a.npz")
+    t = read_source(str(tmp_path / "a.npz"))
+    assert str(t["joint_format"]) == "smpl24" and float(t["fps"]) == 120.0 and len(t["frame"]) == 6
+    rel = t["joints"][0] - t["joints"][0, 0]
+    assert abs(rel[IDX["head"], 2] - 0.60) < 1e-5 and abs(rel[IDX["left_ankle"], 2] + 0.90) < 1e-5
+    assert abs(rel[IDX["left_hip"], 0] - 0.085) < 1e-5                 # SMPL's left is +x at rest
+    assert np.allclose(t["root"][:, 0], 0.05 * np.arange(6), atol=1e-6)
+
+
+def test_amass_folder_bones_and_bad_input(tmp_path, chdir_repo):
+    from common.skeletons import SMPL24_PARENTS, TEMPLATE_OFFSETS
+    write_amass(tmp_path / "a.npz", seed=1); write_amass(tmp_path / "b.npz", seed=2, joints=24)
+    t = read_source(str(tmp_path))
+    assert len(np.unique(t["person"])) == 2 and sorted(set(t["scene"].tolist())) == ["a", "b"]
+    bones = np.linalg.norm(t["joints"][:, 1:] - t["joints"][:, SMPL24_PARENTS[1:]], axis=-1)
+    assert np.allclose(bones, np.linalg.norm(TEMPLATE_OFFSETS[1:], axis=-1), atol=1e-5)
+    out = tmp_path / "poses.npz"
+    convert_poses.main(["--input", str(tmp_path / "a.npz"), "--fit-iters", "5", "--out", str(out)])
+    assert load(str(out), "poses")["pose"].shape == (6, 24, 3)
+    np.savez(tmp_path / "bad.npz", poses=np.zeros((4, 66)))
+    with pytest.raises(DataError, match="missing \\['trans', 'mocap_framerate'\\]"):
+        read_source(str(tmp_path / "bad.npz"), "amass")
 
 
 # ---------------------------------------------------------------- DeepMimic clips
