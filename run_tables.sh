@@ -23,7 +23,7 @@ PY=${PYTHON:-python}
 ETH_UCY=${ETH_UCY:-../shared/data/eth_ucy}
 CMU_MOCAP=${CMU_MOCAP:-../shared/data/cmu_mocap}
 ALPHA=${ALPHA:-1}                       # the chosen EmLoco weight (see results/demo_alpha.md)
-ROUNDS=${ROUNDS:-3}                     # demo_exploit: hard-negative rounds
+ROUNDS=${ROUNDS:-4}                     # demo_exploit: hard-negative rounds
 SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot: the seeds trained (one predictor per seed and split)
 mkdir -p out/tables results
 
