@@ -541,9 +541,8 @@ def metrics_table(cfg):
     def fmt(m, s, pct=False):
         if np.isnan(m):
             return "—"
-        k = 100 if pct else 1
-        text = f"{k * m:.1f}" if pct else f"{m:.3f}"
-        return text + ((f" ± {k * s:.1f}" if pct else f" ± {s:.3f}") if spread else "") + (" %" if pct else "")
+        k, digits, unit = (100, 1, " %") if pct else (1, 3, "")
+        return f"{k * m:.{digits}f}" + (f" ± {k * s:.{digits}f}" if spread else "") + unit
     with warnings.catch_warnings():                       # all-NaN columns (no rejected heads)
         warnings.simplefilter("ignore", RuntimeWarning)
         for name, v in values.items():

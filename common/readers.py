@@ -15,6 +15,7 @@ import json
 import os
 import re
 import warnings
+import zipfile
 from collections import Counter
 
 import numpy as np
@@ -381,8 +382,9 @@ def is_amass(path):
         files = sorted(f for f in os.listdir(path) if f.lower().endswith(".npz"))
         return bool(files) and is_amass(os.path.join(path, files[0]))
     try:
-        return {"poses", "trans"} <= set(read_npz(path))
-    except DataError:
+        with np.load(path, allow_pickle=False) as z:            # the keys only, no array read
+            return {"poses", "trans"} <= set(z.files)
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile):
         return False
 
 
