@@ -335,7 +335,8 @@ class HumanoidEnv:
 
     def step(self, action, training=True):
         """action (36,): DeepMimic's PD targets (axis-angle as angle + axis per spherical joint,
-        an angle per revolute one). Returns obs, reward, done, info."""
+        an angle per revolute one). Returns obs, reward, done, info. training=False (evaluation
+        rollouts): no termination by distance and no reward (NaN; it costs ~15 % of a step)."""
         pb, kw = self.pb, {"physicsClientId": self.cid}
         action = np.asarray(action, float)
         sph = action[SPHERICAL_COLS]                                      # (8, 4) angle, axis
@@ -357,7 +358,7 @@ class HumanoidEnv:
         pos, orn = self.root()
         d = float(np.linalg.norm(np.array([pos[0], -pos[2]]) - self.target(self.t)))
         fell = self.fallen()
-        reward, power = self._reward(d, targets)
+        reward, power = self._reward(d, targets) if training else (math.nan, math.nan)
         done = fell or (training and d > self.reward_cfg.max_dist)
         return self.observe(pos, orn), reward, done, {"dist": d, "fell": fell, "power": power}
 
