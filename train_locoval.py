@@ -164,9 +164,8 @@ def label_hard_cases(cfg, path, policy):
     traj, vel, pose = c["trajectory"], c["velocity"], c["pose"]
     digest = hashlib.sha256(b"".join(np.ascontiguousarray(a, np.float64).tobytes() for a in (traj, vel, pose)))
     cache = f"{os.path.splitext(cfg.cache)[0]}_hard_{digest.hexdigest()[:16]}.npz"
-    if os.path.exists(cache) and str(read_npz(cache)["policy"]) == policy:
-        hard = read_npz(cache)
-    else:
+    hard = read_npz(cache) if os.path.exists(cache) else {}
+    if str(hard.get("policy")) != policy:
         out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, cfg.seed + 2_000_000)
         hard = {"policy": np.asarray(policy), "traj": traj, "vel": vel, "pose": pose, **out}
         atomic_save_npz(cache, **hard)
@@ -179,8 +178,9 @@ def add_hard_cases(cfg, data):
     data = dict(data)
     for path in cfg.hard_cases:
         hard = label_hard_cases(cfg, path, str(data["policy"]))
-        for k in ("traj", "vel", "pose", *(k for k in hard if k not in ("policy", "traj", "vel", "pose"))):
-            data[f"train_{k}"] = np.concatenate([data[f"train_{k}"], np.asarray(hard[k]).astype(data[f"train_{k}"].dtype)])
+        for k, v in hard.items():
+            if k != "policy":
+                data[f"train_{k}"] = np.concatenate([data[f"train_{k}"], np.asarray(v).astype(data[f"train_{k}"].dtype)])
         data["train_source"] = np.concatenate([data["train_source"], np.full(len(hard["traj"]), "hard")])
     return data
 
@@ -337,9 +337,7 @@ def main(argv=None):
     bad = set(cfg.variants) - set(VARIANTS)
     if bad:
         raise DataError(f"unknown LocoVal variant(s) {sorted(bad)}; known: {list(VARIANTS)}")
-    data = build_cache(cfg)
-    if cfg.hard_cases:
-        data = add_hard_cases(cfg, data)
+    data = add_hard_cases(cfg, build_cache(cfg))
     source = data["train_source"]
     rng = np.random.default_rng(cfg.seed)
     val_mask = np.zeros(len(source), bool)
