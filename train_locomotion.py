@@ -73,7 +73,7 @@ class Config:
     init_clips: tuple = tuple(CLIPS)  # clips h0 is drawn from (all phases)
     init_poses: str = ""             # poses .npz (convert_poses.py output): h0 also from these
     p_init_poses: float = 0.5        # ... with this probability (nearest clip frame to the pose)
-    real_paths: str = ""             # tracks/poses .npz or ETH/UCY folder: train-split futures
+    real_paths: tuple = ()           # tracks/poses .npz files or ETH/UCY folders/files: train-split futures
     p_real_paths: float = 0.3        # ... used instead of a generated path with this probability
     w_traj: float = 0.6
     w_style: float = 0.4
@@ -83,6 +83,8 @@ class Config:
     speed_max: float = 3.0
     p_stop: float = 0.1
     p_sharp: float = 0.15
+    p_slow: float = 0.0              # episodes that start slow and stay slow (standing, shuffling)
+    slow_speed: float = 0.3          # ... their speeds are uniform in [0, slow_speed] m/s
     resume: bool = False
 
 
@@ -193,7 +195,8 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
     nearest to a random converted pose), at the origin with a random heading; tau_f: a generated
     path that starts at the clip's speed within +-heading_noise_deg of the body's heading (or,
     with p_real_paths, a real train-split future turned the same way); the root velocity is set
-    to tau_f's first step, as evaluate.py sets up a case."""
+    to tau_f's first step, as evaluate.py sets up a case. With p_slow the generated path starts
+    and stays below `slow_speed` (a walking h0 that has to stop: evaluate's standing cases)."""
     if poses is not None and rng.uniform() < cfg.p_init_poses:
         state = states.for_case(np.zeros((2, 2)), np.zeros(2), poses[rng.integers(len(poses))], rng)
     else:
@@ -206,6 +209,10 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
         p = paths[rng.integers(len(paths))]
         step = p[min(2, len(p) - 1)] - p[0]
         traj = rotate_xy(p, heading - (np.arctan2(step[1], step[0]) if np.linalg.norm(step) > 1e-3 else 0.0))
+    elif rng.uniform() < cfg.p_slow:
+        slow = dataclasses.replace(gen_cfg, speed_min=0.0, speed_max=cfg.slow_speed, p_sharp=0.0)
+        traj = generate(rng, slow, v0=rng.uniform(0, cfg.slow_speed), heading0=heading,
+                        points=int(round(cfg.horizon * FPS)) + 1)
     else:
         traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=int(round(cfg.horizon * FPS)) + 1)
     return place(state, traj[0], heading_yup(state.base_orn), velocity=(traj[1] - traj[0]) * FPS), traj

@@ -138,7 +138,7 @@ def build_cache(cfg):
         print(f"train_locoval: {cfg.cache} was made with another policy or size: relabelling")
     real = poses = None
     if cfg.real_paths:
-        real = np.concatenate([real_futures(p, POINTS) for p in cfg.real_paths])
+        real = real_futures(cfg.real_paths, POINTS)
     if cfg.poses:
         d = load(cfg.poses, "poses")
         keep = d["pose_valid"] & (d["split"] == "train")

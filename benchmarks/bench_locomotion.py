@@ -18,21 +18,21 @@ import time
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from common.humanoid import (DOFS, JOINT_IDS, KD, KP, SUBSTEPS, HumanoidEnv, MotionLibrary,  # noqa: E402
-                             place)
+from common.humanoid import (JOINT_IDS, KD, KP, SUBSTEPS, HumanoidEnv, MotionLibrary,  # noqa: E402
+                             pd_targets, place)
 from common.policy import LocomotionPolicy  # noqa: E402
 import train_locomotion  # noqa: E402
 
 
-def env_rates(steps):
+def env_rates(steps, rounds=10):
     lib = MotionLibrary()
     env = HumanoidEnv(library=lib)
     action = np.asarray(LocomotionPolicy().a_mean, float)
     state = place(lib.state("humanoid3d_walk.txt", 0.3), [0, 0], 0.0)
     pb, kw = env.pb, {"physicsClientId": env.cid}
-    targets = [[0, 0, 0, 1] if d == 4 else [0.0] for d in DOFS]
+    targets = pd_targets(action)[0]
 
-    def raw():
+    def raw(steps):
         env.reset(state, np.zeros((13, 2)))
         t0 = time.perf_counter()
         for _ in range(steps):
@@ -43,14 +43,15 @@ def env_rates(steps):
                 pb.stepSimulation(**kw)
         return steps / (time.perf_counter() - t0)
 
-    def full():
+    def full(steps):
         env.reset(state, np.zeros((13, 2)))
         t0 = time.perf_counter()
         for _ in range(steps):
             env.step(action)
         return steps / (time.perf_counter() - t0)
 
-    r = [(raw(), full()) for _ in range(2)]        # interleaved, best of two
+    # interleaved in short blocks, the best block of each: robust to other load on the machine
+    r = [(raw(steps // rounds), full(steps // rounds)) for _ in range(rounds)]
     env.close()
     return max(a for a, _ in r), max(b for _, b in r)
 

@@ -49,13 +49,18 @@ REVOLUTE = [k for k, d in enumerate(DOFS) if d == 1]
 _COLS = np.cumsum([0] + DOFS[:-1])                      # first action column of each joint
 SPHERICAL_COLS = np.array([np.arange(_COLS[k], _COLS[k] + 4) for k in SPHERICAL])
 REVOLUTE_COLS = [int(_COLS[k]) for k in REVOLUTE]
-_GAINS = tuple(np.asarray(x, float) for x in (KP, KD, MAX_FORCE))
+_TARGET_ORDER = [(d == 4, (SPHERICAL if d == 4 else REVOLUTE).index(k)) for k, d in enumerate(DOFS)]
+_X_AXIS = np.array([1.0, 0.0, 0.0])
+KP_SPH, KD_SPH, MF_SPH = (np.asarray(x, float)[SPHERICAL, None] for x in (KP, KD, MAX_FORCE))   # (8, 1)
+KP_REV, KD_REV, MF_REV = (np.asarray(x, float)[REVOLUTE] for x in (KP, KD, MAX_FORCE))          # (4,)
+STYLE_W_SPH, STYLE_W_REV = STYLE_W[SPHERICAL], STYLE_W[REVOLUTE]
 _ALL_LINKS = list(range(15))
 FEET = {PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")}
 SIM_HZ, CONTROL_HZ = 240, 30
 SUBSTEPS = SIM_HZ // CONTROL_HZ
 TASK_POINTS, TASK_DT = POINTS, 1.0 / FPS       # the case-file horizon: 13 points 0.4 s apart
 STATE_SIZE, TASK_SIZE = 197, 2 * TASK_POINTS
+_TASK_TIMES = TASK_DT * np.arange(TASK_POINTS)
 CLIPS = ["humanoid3d_walk.txt", "humanoid3d_run.txt", "walker/0walk_forward.txt",
          "walker/turn_left0.txt", "walker/turn_left1.txt", "walker/turn_right0.txt",
          "walker/turn_right1.txt"]
@@ -67,12 +72,25 @@ def yup_to_world(v):
 
 
 # ---------------------------------------------------------------- quaternions (x y z w, pybullet)
+def _qmul_table():
+    """(16, 4): the Hamilton product as one matrix product, ab = (a_i b_j)_{4i+j} @ table."""
+    t = np.zeros((4, 4, 4))
+    for i, j, k, sign in [(3, 3, 3, 1), (0, 0, 3, -1), (1, 1, 3, -1), (2, 2, 3, -1),
+                          (3, 0, 0, 1), (0, 3, 0, 1), (1, 2, 0, 1), (2, 1, 0, -1),
+                          (3, 1, 1, 1), (1, 3, 1, 1), (2, 0, 1, 1), (0, 2, 1, -1),
+                          (3, 2, 2, 1), (2, 3, 2, 1), (0, 1, 2, 1), (1, 0, 2, -1)]:
+        t[i, j, k] = sign
+    return t.reshape(16, 4)
+
+
+_QMUL = _qmul_table()
+
+
 def qmul(a, b):
+    """Hamilton product of quaternions (..., 4); one matrix product (this is the step's hot path)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    return np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by + ay * bw + az * bx - ax * bz,
-                     aw * bz + az * bw + ax * by - ay * bx, aw * bw - ax * bx - ay * by - az * bz], -1)
+    a, b = np.broadcast_arrays(a, b)
+    return (a[..., :, None] * b[..., None, :]).reshape(a.shape[:-1] + (16,)) @ _QMUL
 
 
 def qconj(q):
@@ -88,15 +106,19 @@ def qrot(q, v):
 
 def qlog(q):
     """Axis * angle (..., 3) of quaternions, the short way round."""
-    q = np.asarray(q, float) * np.where(np.asarray(q)[..., 3:] < 0, -1, 1)
-    s = np.linalg.norm(q[..., :3], axis=-1, keepdims=True)
-    ang = 2 * np.arctan2(s, q[..., 3:])
-    return np.where(s > 1e-9, q[..., :3] / np.maximum(s, 1e-12) * ang, 2 * q[..., :3])
+    q = np.asarray(q, float)
+    v, w = q[..., :3], q[..., 3:]
+    s = np.sqrt((v * v).sum(-1, keepdims=True))
+    # angle / sin(angle / 2) of the rotation, signed so that the angle is at most pi
+    return v * np.copysign(2 * np.arctan2(s, np.abs(w)) / np.maximum(s, 1e-12), w)
 
 
 def qyaw_yup(angle):
     """Rotation about the y (up) axis of the simulation."""
-    return np.stack([np.zeros_like(angle), np.sin(angle / 2), np.zeros_like(angle), np.cos(angle / 2)], -1)
+    angle = np.asarray(angle, float)
+    q = np.zeros(angle.shape + (4,))
+    q[..., 1], q[..., 3] = np.sin(angle / 2), np.cos(angle / 2)
+    return q
 
 
 def heading_yup(orn):
@@ -211,6 +233,21 @@ class InitialStates:
         return place(self.lib.state(name, t), traj[0], yaw, velocity=v)
 
 
+# ---------------------------------------------------------------- actions
+def pd_targets(action):
+    """DeepMimic's action (36,) -> PD targets for setJointMotorControlMultiDofArray (a list per
+    joint), and as arrays: spherical joints' quaternions (8, 4) x y z w, revolute angles (4,)."""
+    action = np.asarray(action, float)
+    sph = action[SPHERICAL_COLS]                                      # (8, 4) angle, axis
+    n = np.sqrt((sph[:, 1:] ** 2).sum(-1, keepdims=True))
+    axis = np.where(n > 1e-9, sph[:, 1:] / np.maximum(n, 1e-12), _X_AXIS)
+    half = sph[:, :1] / 2
+    quat = np.concatenate([axis * np.sin(half), np.cos(half)], -1)   # (8, 4)
+    angle = action[REVOLUTE_COLS]                                     # (4,)
+    ql, al = quat.tolist(), angle.tolist()
+    return [ql[i] if spherical else [al[i]] for spherical, i in _TARGET_ORDER], quat, angle
+
+
 # ---------------------------------------------------------------- the environment
 @dataclasses.dataclass
 class RewardConfig:
@@ -275,7 +312,7 @@ class HumanoidEnv:
         self._times = np.arange(len(self.trajectory)) / fps
         self.t = 0.0
         self.phase0 = state.phase
-        return self.observe()
+        return self.observe()[0]
 
     def root(self):
         pos, orn = self.pb.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
@@ -287,46 +324,57 @@ class HumanoidEnv:
 
     def target(self, t):
         """Target ground position(s) at time(s) t [s], holding the last point after the end."""
-        return np.stack([np.interp(t, self._times, self.trajectory[:, 0]),
-                         np.interp(t, self._times, self.trajectory[:, 1])], -1)
+        t = np.asarray(t, float)
+        out = np.empty(t.shape + (2,))
+        out[..., 0] = np.interp(t, self._times, self.trajectory[:, 0])
+        out[..., 1] = np.interp(t, self._times, self.trajectory[:, 1])
+        return out
 
     def phase(self):
         return (self.phase0 + self.t / self.cycle) % 1.0
 
-    def deepmimic_state(self, pos=None, orn=None):
-        """DeepMimic's 197-number state of the simulated humanoid."""
-        pb, kw = self.pb, {"physicsClientId": self.cid}
+    def deepmimic_state(self, pos=None, orn=None, h=None):
+        """DeepMimic's 197-number state of the simulated humanoid: phase, root height, then per link
+        position relative to the root and rotation (w x y z) in the heading frame, then per link
+        linear and angular velocity in the heading frame."""
         if pos is None:
             pos, orn = self.root()
-        h = heading_yup(orn)
+        h = heading_yup(orn) if h is None else h
         c, s = math.cos(h), math.sin(h)
-        rot = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])   # rotation by -heading about y
-        links = pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
-                                 computeForwardKinematics=1, **kw)
+        rot_t = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])  # (rotation by -h about y)^T
+        ch, sh = math.cos(h / 2), math.sin(h / 2)
+        # qyaw(-h) * q for rows q = (x, y, z, w), written as (w, x, y, z): one (4, 4) matrix
+        turn = np.array([[0.0, ch, 0.0, sh], [sh, 0.0, ch, 0.0], [0.0, -sh, 0.0, ch],
+                         [ch, 0.0, -sh, 0.0]])
+        links = self.pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
+                                      computeForwardKinematics=1, physicsClientId=self.cid)
         ls = np.array([l[0] + l[1] + l[6] + l[7] for l in links])       # (15, 13)
-        lpos, lorn, lvel, lang = ls[:, :3], ls[:, 3:7], ls[:, 7:10], ls[:, 10:]
-        origin = np.array([pos[0], 0.0, pos[2]])
-        root_rel = rot @ (pos - origin)
-        p = (lpos - origin) @ rot.T - root_rel
-        q = qmul(qyaw_yup(np.float64(-h)), lorn)                          # heading frame
-        q = q * np.where(q[:, 3:] < 0, -1.0, 1.0)
-        pq = np.concatenate([p, q[:, 3:], q[:, :3]], -1)                  # w x y z
-        vel = np.concatenate([lvel @ rot.T, lang @ rot.T], -1)
-        return np.concatenate([[self.phase(), root_rel[1]], pq.ravel(), vel.ravel()])
+        out = np.empty(STATE_SIZE)
+        out[0], out[1] = self.phase(), pos[1]
+        pq = out[2:107].reshape(15, 7)
+        pq[:, :3] = (ls[:, :3] - pos) @ rot_t
+        q = ls[:, 3:7] @ turn                                             # (15, 4) w x y z
+        pq[:, 3:] = q * np.where(q[:, :1] < 0, -1.0, 1.0)
+        out[107:].reshape(30, 3)[:] = ls[:, 7:].reshape(30, 3) @ rot_t   # linear, angular per link
+        return out
 
-    def task_obs(self, pos=None, orn=None):
+    def task_obs(self, pos=None, orn=None, yaw=None):
         """Targets 0, 0.4, ..., 4.8 s ahead relative to the root in the heading frame (26,)."""
         if pos is None:
             pos, orn = self.root()
-        yaw = heading_yup(orn)
-        rel = self.target(self.t + TASK_DT * np.arange(TASK_POINTS)) - np.array([pos[0], -pos[2]])
+        yaw = heading_yup(orn) if yaw is None else yaw
+        rel = self.target(self.t + _TASK_TIMES) - (pos[0], -pos[2])
         c, s = math.cos(yaw), math.sin(yaw)
-        return np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], -1).ravel()
+        return (rel @ np.array([[c, -s], [s, c]])).ravel()
 
     def observe(self, pos=None, orn=None):
+        """The observation (223,) float32 and the root's distance to the target now [m]."""
         if pos is None:
             pos, orn = self.root()
-        return np.concatenate([self.deepmimic_state(pos, orn), self.task_obs(pos, orn)]).astype(np.float32)
+        h = heading_yup(orn)
+        task = self.task_obs(pos, orn, h)          # its first point is the target now
+        obs = np.concatenate([self.deepmimic_state(pos, orn, h), task]).astype(np.float32)
+        return obs, math.hypot(task[0], task[1])
 
     # ------------------------------------------------------------ step
     def fallen(self):
@@ -336,18 +384,9 @@ class HumanoidEnv:
     def step(self, action, training=True):
         """action (36,): DeepMimic's PD targets (axis-angle as angle + axis per spherical joint,
         an angle per revolute one). Returns obs, reward, done, info. training=False (evaluation
-        rollouts): no termination by distance and no reward (NaN; it costs ~15 % of a step)."""
+        rollouts): no termination by distance and no reward (NaN)."""
         pb, kw = self.pb, {"physicsClientId": self.cid}
-        action = np.asarray(action, float)
-        sph = action[SPHERICAL_COLS]                                      # (8, 4) angle, axis
-        n = np.linalg.norm(sph[:, 1:], axis=-1, keepdims=True)
-        axis = np.where(n > 1e-9, sph[:, 1:] / np.maximum(n, 1e-12), [1.0, 0.0, 0.0])
-        quat = np.concatenate([axis * np.sin(sph[:, :1] / 2), np.cos(sph[:, :1] / 2)], -1)
-        targets = [None] * len(DOFS)
-        for k, q in zip(SPHERICAL, quat.tolist()):
-            targets[k] = q
-        for k, col in zip(REVOLUTE, REVOLUTE_COLS):
-            targets[k] = [float(action[col])]
+        targets, quat, angle = pd_targets(action)
         for _ in range(SUBSTEPS):
             pb.setJointMotorControlMultiDofArray(self.body, JOINT_IDS, pb.STABLE_PD_CONTROL,
                                                  targetPositions=targets, targetVelocities=self.zero_vel,
@@ -355,14 +394,14 @@ class HumanoidEnv:
                                                  velocityGains=KD, **kw)
             pb.stepSimulation(**kw)
         self.t += 1.0 / CONTROL_HZ
-        pos, orn = self.root()
-        d = float(np.linalg.norm(np.array([pos[0], -pos[2]]) - self.target(self.t)))
+        obs, d = self.observe()
         fell = self.fallen()
-        reward, power = self._reward(d, targets) if training else (math.nan, math.nan)
+        reward, power = self._reward(d, quat, angle) if training else (math.nan, math.nan)
         done = fell or (training and d > self.reward_cfg.max_dist)
-        return self.observe(pos, orn), reward, done, {"dist": d, "fell": fell, "power": power}
+        return obs, reward, done, {"dist": d, "fell": fell, "power": power}
 
-    def _reward(self, d, targets):
+    def _reward(self, d, quat, angle):
+        """PACER's reward for PD targets quat (8, 4) (spherical joints) and angle (4,) (revolute)."""
         cfg = self.reward_cfg
         states = self.pb.getJointStatesMultiDof(self.body, JOINT_IDS, physicsClientId=self.cid)
         sph = np.array([states[k][0] + states[k][1] for k in SPHERICAL])    # (8, 7)
@@ -370,13 +409,12 @@ class HumanoidEnv:
         q, w, a, wa = sph[:, :4], sph[:, 4:], rev[:, 0], rev[:, 1]
         i = int(self.phase() * 240) % 240
         # angle of q^-1 r = 2 acos |q . r|
-        ang = 2 * np.arccos(np.clip(np.abs((q * self.ref_quat[i]).sum(-1)), 0, 1))
-        err = (STYLE_W[SPHERICAL] * ang ** 2).sum() + (STYLE_W[REVOLUTE] * (a - self.ref_angle[i]) ** 2).sum()
-        tq = np.array([targets[k] for k in SPHERICAL]); ta = np.array([targets[k][0] for k in REVOLUTE])
-        kp, kd, mf = _GAINS
-        tau = np.clip(kp[SPHERICAL, None] * qlog(qmul(qconj(q), tq)) - kd[SPHERICAL, None] * w,
-                      -mf[SPHERICAL, None], mf[SPHERICAL, None])
-        tau_a = np.clip(kp[REVOLUTE] * (ta - a) - kd[REVOLUTE] * wa, -mf[REVOLUTE], mf[REVOLUTE])
+        ang = 2 * np.arccos(np.minimum(np.abs((q * self.ref_quat[i]).sum(-1)), 1.0))
+        err = STYLE_W_SPH @ ang ** 2 + STYLE_W_REV @ (a - self.ref_angle[i]) ** 2
+        q[:, :3] *= -1                                                      # q^-1
+        # np.minimum / np.maximum: np.clip's dispatch costs several times more on arrays this small
+        tau = np.maximum(np.minimum(KP_SPH * qlog(qmul(q, quat)) - KD_SPH * w, MF_SPH), -MF_SPH)
+        tau_a = np.maximum(np.minimum(KP_REV * (angle - a) - KD_REV * wa, MF_REV), -MF_REV)
         power = float(np.abs(tau * w).sum() + np.abs(tau_a * wa).sum())
         r = cfg.w_traj * math.exp(-2 * d * d) + cfg.w_style * math.exp(-2 * err) - cfg.w_power * power
         return r, power

@@ -80,11 +80,14 @@ def build_windows(tracks, obs_len, pred_len, fps, stride=1, max_neighbours=8, sp
     return check(w, "windows", path)
 
 
-def real_futures(path, points=13, fps=2.5, split="train"):
-    """Futures (K, points, 2) of every `split` window of a tracks/poses .npz or an ETH/UCY folder,
-    each starting at the origin: real paths for training the humanoid and the LocoVal."""
+def real_futures(paths, points=13, fps=2.5, split="train"):
+    """Futures (K, points, 2) of every `split` window of one or several tracks/poses .npz files or
+    ETH/UCY folders, each starting at the origin: real paths for training the humanoid and the LocoVal."""
     from common.readers import read_source
-    tracks = read_source(path, "auto", split)
-    w = build_windows(tracks, 1, points - 1, fps, split=split, path=path)
-    paths = np.concatenate([w["obs"], w["pred"]], 1).astype(np.float64)
+    out = []
+    for path in [paths] if isinstance(paths, str) else paths:
+        tracks = read_source(path, "auto", split)
+        w = build_windows(tracks, 1, points - 1, fps, split=split, path=path)
+        out.append(np.concatenate([w["obs"], w["pred"]], 1).astype(np.float64))
+    paths = np.concatenate(out)
     return paths - paths[:, :1]

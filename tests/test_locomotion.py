@@ -33,6 +33,23 @@ def pretrained():
     return p.eval()
 
 
+def test_quaternion_helpers_match_the_textbook_formulas():
+    from common.humanoid import qlog, qmul, qyaw_yup
+    rng = np.random.default_rng(0)
+    a, b = rng.normal(size=(6, 4)), rng.normal(size=(6, 4))
+    (ax, ay, az, aw), (bx, by, bz, bw) = a.T, b.T
+    ref = np.stack([aw * bx + ax * bw + ay * bz - az * by, aw * by + ay * bw + az * bx - ax * bz,
+                    aw * bz + az * bw + ax * by - ay * bx, aw * bw - ax * bx - ay * by - az * bz], -1)
+    assert np.allclose(qmul(a, b), ref)
+    assert np.allclose(qmul(a[0], b), qmul(np.repeat(a[:1], 6, 0), b))     # broadcasting
+    axis = np.array([0.0, 0.6, 0.8])
+    for angle in (0.3, 2.0, 3.0):                       # either sign of the quaternion: same rotation
+        q = np.r_[axis * np.sin(angle / 2), np.cos(angle / 2)]
+        assert np.allclose(qlog(q), axis * angle) and np.allclose(qlog(-q), axis * angle)
+    assert np.allclose(qlog(np.array([0.0, 0.0, 0.0, 1.0])), 0.0)
+    assert np.allclose(qyaw_yup(np.float64(0.5)), [0, np.sin(0.25), 0, np.cos(0.25)])
+
+
 def test_checkpoint_reader_on_shipped_file():
     t = train_locomotion.read_tf_bundle(train_locomotion.pretrained_prefix(train_locomotion.Config()))
     assert t["agent/main/actor/0/dense/kernel"].shape == (197, 1024)
@@ -199,3 +216,15 @@ def test_init_from_starts_from_a_checkpoint(tmp_path):
     b, _ = load_policy(dst)
     assert all(torch.equal(x, y) for x, y in zip(a.actor.parameters(), b.actor.parameters()))
     assert torch.equal(a.task_in.weight, b.task_in.weight)
+
+
+def test_slow_episodes_start_and_stay_slow():
+    from common.trajectories import GeneratorConfig
+    cfg = train_locomotion.Config(p_slow=1.0, slow_speed=0.3)
+    rng = np.random.default_rng(0)
+    states = InitialStates()
+    for _ in range(5):
+        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), None, None)
+        speeds = np.linalg.norm(np.diff(traj, axis=0), axis=-1) * 2.5
+        assert speeds.max() <= 0.3 + 1e-9
+        assert np.hypot(state.base_vel[0], state.base_vel[2]) <= 0.3 + 1e-9
