@@ -13,7 +13,8 @@ Environment (common/humanoid.py): the PyBullet DeepMimic humanoid, 240 Hz simula
 control, stable PD; an episode starts from a mocap state h0 (any phase of walk, run, turns) placed
 at the origin with a random heading, and follows a generated trajectory tau_f (common/
 trajectories.py) whose start direction is the humanoid's heading +- `heading_noise_deg`, for
-`horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power.
+`horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power
+[+ w_vel exp(-2 |v_root - v_path|^2), off by default].
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -78,6 +79,7 @@ class Config:
     w_traj: float = 0.6
     w_style: float = 0.4
     w_power: float = 2e-4
+    w_vel: float = 0.0               # optional root-velocity term (common/humanoid.py), not PACER's
     max_dist: float = 2.0
     speed_min: float = 0.0
     speed_max: float = 3.0
@@ -221,7 +223,7 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
 def worker(conn, cfg, parent):
     torch.set_num_threads(1)
     states = InitialStates()
-    env = HumanoidEnv(RewardConfig(cfg.w_traj, cfg.w_style, cfg.w_power, cfg.max_dist),
+    env = HumanoidEnv(RewardConfig(cfg.w_traj, cfg.w_style, cfg.w_power, cfg.w_vel, cfg.max_dist),
                       library=states.lib)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)

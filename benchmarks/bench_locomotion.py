@@ -16,6 +16,7 @@ import tempfile
 import time
 
 import numpy as np
+import torch
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from common.humanoid import (JOINT_IDS, KD, KP, SUBSTEPS, HumanoidEnv, MotionLibrary,  # noqa: E402
@@ -25,35 +26,47 @@ import train_locomotion  # noqa: E402
 
 
 def env_rates(steps, rounds=10):
+    """Control steps/s of raw stepping and of HumanoidEnv.step, replaying the same actions from the
+    same state: those of the shipped walk (warm-start policy, deterministic) for steps // rounds
+    control steps, so both simulate the same walking humanoid with the same contacts."""
     lib = MotionLibrary()
     env = HumanoidEnv(library=lib)
-    action = np.asarray(LocomotionPolicy().a_mean, float)
+    policy = LocomotionPolicy()
+    train_locomotion.warm_start(policy, train_locomotion.pretrained_prefix(train_locomotion.Config()))
     state = place(lib.state("humanoid3d_walk.txt", 0.3), [0, 0], 0.0)
+    path = np.outer(np.arange(13) / 2.5, [1.0, 0.0])          # straight ahead at 1 m/s
+    block = steps // rounds
+    obs, actions = env.reset(state, path), []
+    for _ in range(block):
+        with torch.no_grad():
+            a = policy.act(torch.from_numpy(obs)[None], deterministic=True)[0][0].numpy().astype(np.float64)
+        actions.append(a)
+        obs = env.step(a)[0]
+    targets = [pd_targets(a) for a in actions]
     pb, kw = env.pb, {"physicsClientId": env.cid}
-    targets = pd_targets(action)[0]
 
-    def raw(steps):
-        env.reset(state, np.zeros((13, 2)))
+    def raw():
+        env.reset(state, path)
         t0 = time.perf_counter()
-        for _ in range(steps):
+        for target in targets:
             for _ in range(SUBSTEPS):
                 pb.setJointMotorControlMultiDofArray(env.body, JOINT_IDS, pb.STABLE_PD_CONTROL,
-                                                     targetPositions=targets, targetVelocities=env.zero_vel,
+                                                     targetPositions=target, targetVelocities=env.zero_vel,
                                                      forces=env.forces, positionGains=KP, velocityGains=KD, **kw)
                 pb.stepSimulation(**kw)
-        return steps / (time.perf_counter() - t0)
+        return block / (time.perf_counter() - t0)
 
-    def full(steps):
-        env.reset(state, np.zeros((13, 2)))
+    def full(training):
+        env.reset(state, path)
         t0 = time.perf_counter()
-        for _ in range(steps):
-            env.step(action)
-        return steps / (time.perf_counter() - t0)
+        for a in actions:
+            env.step(a, training)
+        return block / (time.perf_counter() - t0)
 
     # interleaved in short blocks, the best block of each: robust to other load on the machine
-    r = [(raw(steps // rounds), full(steps // rounds)) for _ in range(rounds)]
+    r = np.array([(raw(), full(True), full(False)) for _ in range(rounds)])
     env.close()
-    return max(a for a, _ in r), max(b for _, b in r)
+    return r.max(0)
 
 
 def ppo_rate(workers, iterations):
@@ -70,11 +83,12 @@ def main():
     ap.add_argument("--steps", type=int, default=3000)
     ap.add_argument("--iterations", type=int, default=3)
     a = ap.parse_args()
-    raw, full = env_rates(a.steps)
+    raw, full, evaluation = env_rates(a.steps)
     p1, p2 = ppo_rate(1, a.iterations), ppo_rate(2, a.iterations)
     print("| measure | value | ratio |\n| --- | --- | --- |")
     print(f"| raw stepSimulation + PD re-issue, control steps/s | {raw:.0f} | 1.00 |")
-    print(f"| HumanoidEnv.step, control steps/s | {full:.0f} | {full / raw:.2f} |")
+    print(f"| HumanoidEnv.step (training: reward, termination), control steps/s | {full:.0f} | {full / raw:.2f} |")
+    print(f"| HumanoidEnv.step(training=False) (evaluation rollouts), control steps/s | {evaluation:.0f} | {evaluation / raw:.2f} |")
     print(f"| PPO samples/s, 1 worker | {p1:.0f} | 1.00 |")
     print(f"| PPO samples/s, 2 workers | {p2:.0f} | {p2 / p1:.2f} |")
 

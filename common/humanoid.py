@@ -15,6 +15,8 @@ velocities), exactly as the shipped policies were trained on, followed by the ta
 root positions 0, 0.4, ..., 4.8 s ahead (13 points, PACER used 15 points 0.4 s apart) relative to
 the root in the heading frame (26 numbers). Reward (PACER's structure):
     r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
+      [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
+       vanish when the humanoid lags a metre behind]
 d = root-to-target distance on the ground; theta_j = angle between joint j's rotation and the walk
 clip's at the current phase (DeepMimic's pose term); tau from the PD law (stable PD reports no
 torques). Episodes end when a body part other than the feet touches the ground (a fall) or, in
@@ -46,11 +48,7 @@ STYLE_W = np.array([0.10416, 0.0625, 0.10416, 0.0625, 0.041666, 0.0625, 0.0416, 
                     0.0416, 0.0625, 0.0416])        # DeepMimic's pose weights of these joints
 SPHERICAL = [k for k, d in enumerate(DOFS) if d == 4]
 REVOLUTE = [k for k, d in enumerate(DOFS) if d == 1]
-_COLS = np.cumsum([0] + DOFS[:-1])                      # first action column of each joint
-SPHERICAL_COLS = np.array([np.arange(_COLS[k], _COLS[k] + 4) for k in SPHERICAL])
-REVOLUTE_COLS = [int(_COLS[k]) for k in REVOLUTE]
-_TARGET_ORDER = [(d == 4, (SPHERICAL if d == 4 else REVOLUTE).index(k)) for k, d in enumerate(DOFS)]
-_X_AXIS = np.array([1.0, 0.0, 0.0])
+_COLS = np.cumsum([0] + DOFS[:-1]).tolist()             # first action column of each joint
 KP_SPH, KD_SPH, MF_SPH = (np.asarray(x, float)[SPHERICAL, None] for x in (KP, KD, MAX_FORCE))   # (8, 1)
 KP_REV, KD_REV, MF_REV = (np.asarray(x, float)[REVOLUTE] for x in (KP, KD, MAX_FORCE))          # (4,)
 STYLE_W_SPH, STYLE_W_REV = STYLE_W[SPHERICAL], STYLE_W[REVOLUTE]
@@ -89,7 +87,8 @@ _QMUL = _qmul_table()
 def qmul(a, b):
     """Hamilton product of quaternions (..., 4); one matrix product (this is the step's hot path)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
-    a, b = np.broadcast_arrays(a, b)
+    if a.shape != b.shape:
+        a, b = np.broadcast_arrays(a, b)
     return (a[..., :, None] * b[..., None, :]).reshape(a.shape[:-1] + (16,)) @ _QMUL
 
 
@@ -235,17 +234,22 @@ class InitialStates:
 
 # ---------------------------------------------------------------- actions
 def pd_targets(action):
-    """DeepMimic's action (36,) -> PD targets for setJointMotorControlMultiDofArray (a list per
-    joint), and as arrays: spherical joints' quaternions (8, 4) x y z w, revolute angles (4,)."""
-    action = np.asarray(action, float)
-    sph = action[SPHERICAL_COLS]                                      # (8, 4) angle, axis
-    n = np.sqrt((sph[:, 1:] ** 2).sum(-1, keepdims=True))
-    axis = np.where(n > 1e-9, sph[:, 1:] / np.maximum(n, 1e-12), _X_AXIS)
-    half = sph[:, :1] / 2
-    quat = np.concatenate([axis * np.sin(half), np.cos(half)], -1)   # (8, 4)
-    angle = action[REVOLUTE_COLS]                                     # (4,)
-    ql, al = quat.tolist(), angle.tolist()
-    return [ql[i] if spherical else [al[i]] for spherical, i in _TARGET_ORDER], quat, angle
+    """DeepMimic's action (36,) -> PD targets for setJointMotorControlMultiDofArray, a list per
+    joint: a quaternion (x y z w) per spherical joint from its (angle, axis), an angle per revolute
+    one. Plain floats: for 12 joints this is twice as fast as numpy."""
+    a = np.asarray(action, float).tolist()
+    targets = []
+    for col, dof in zip(_COLS, DOFS):
+        if dof == 1:
+            targets.append([a[col]])
+            continue
+        angle, x, y, z = a[col:col + 4]
+        n = math.sqrt(x * x + y * y + z * z)
+        if n < 1e-9:                                   # no axis: about x
+            x, y, z, n = 1.0, 0.0, 0.0, 1.0
+        s = math.sin(angle / 2) / n
+        targets.append([x * s, y * s, z * s, math.cos(angle / 2)])
+    return targets
 
 
 # ---------------------------------------------------------------- the environment
@@ -254,6 +258,7 @@ class RewardConfig:
     w_traj: float = 0.6
     w_style: float = 0.4
     w_power: float = 2e-4
+    w_vel: float = 0.0             # optional (not PACER's): + w_vel exp(-2 |v_root - v_path|^2)
     max_dist: float = 2.0          # training: terminate when the root is this far from the target
 
 
@@ -386,7 +391,7 @@ class HumanoidEnv:
         an angle per revolute one). Returns obs, reward, done, info. training=False (evaluation
         rollouts): no termination by distance and no reward (NaN)."""
         pb, kw = self.pb, {"physicsClientId": self.cid}
-        targets, quat, angle = pd_targets(action)
+        targets = pd_targets(action)
         for _ in range(SUBSTEPS):
             pb.setJointMotorControlMultiDofArray(self.body, JOINT_IDS, pb.STABLE_PD_CONTROL,
                                                  targetPositions=targets, targetVelocities=self.zero_vel,
@@ -396,12 +401,12 @@ class HumanoidEnv:
         self.t += 1.0 / CONTROL_HZ
         obs, d = self.observe()
         fell = self.fallen()
-        reward, power = self._reward(d, quat, angle) if training else (math.nan, math.nan)
+        reward, power = self._reward(d, targets) if training else (math.nan, math.nan)
         done = fell or (training and d > self.reward_cfg.max_dist)
         return obs, reward, done, {"dist": d, "fell": fell, "power": power}
 
-    def _reward(self, d, quat, angle):
-        """PACER's reward for PD targets quat (8, 4) (spherical joints) and angle (4,) (revolute)."""
+    def _reward(self, d, targets):
+        """PACER's reward, d = distance to the target, targets = this step's PD targets."""
         cfg = self.reward_cfg
         states = self.pb.getJointStatesMultiDof(self.body, JOINT_IDS, physicsClientId=self.cid)
         sph = np.array([states[k][0] + states[k][1] for k in SPHERICAL])    # (8, 7)
@@ -411,10 +416,17 @@ class HumanoidEnv:
         # angle of q^-1 r = 2 acos |q . r|
         ang = 2 * np.arccos(np.minimum(np.abs((q * self.ref_quat[i]).sum(-1)), 1.0))
         err = STYLE_W_SPH @ ang ** 2 + STYLE_W_REV @ (a - self.ref_angle[i]) ** 2
+        quat = np.array([targets[k] for k in SPHERICAL])                    # (8, 4)
+        angle = np.array([targets[k][0] for k in REVOLUTE])                 # (4,)
         q[:, :3] *= -1                                                      # q^-1
         # np.minimum / np.maximum: np.clip's dispatch costs several times more on arrays this small
         tau = np.maximum(np.minimum(KP_SPH * qlog(qmul(q, quat)) - KD_SPH * w, MF_SPH), -MF_SPH)
         tau_a = np.maximum(np.minimum(KP_REV * (angle - a) - KD_REV * wa, MF_REV), -MF_REV)
         power = float(np.abs(tau * w).sum() + np.abs(tau_a * wa).sum())
         r = cfg.w_traj * math.exp(-2 * d * d) + cfg.w_style * math.exp(-2 * err) - cfg.w_power * power
+        if cfg.w_vel:
+            # the path's velocity now (central difference over 0.2 s) vs the root's, on the ground
+            v_path = (self.target(self.t + 0.1) - self.target(max(self.t - 0.1, 0.0))) / 0.2
+            vx, _, vz = self.pb.getBaseVelocity(self.body, physicsClientId=self.cid)[0]
+            r += cfg.w_vel * math.exp(-2 * ((vx - v_path[0]) ** 2 + (-vz - v_path[1]) ** 2))
         return r, power

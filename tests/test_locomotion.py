@@ -101,6 +101,19 @@ def test_fall_detection(env, lib):
     assert info["fell"] and done
 
 
+def test_velocity_reward_prefers_the_path_the_humanoid_moves_along(lib):
+    from common.humanoid import RewardConfig
+    env = HumanoidEnv(RewardConfig(w_traj=0.0, w_style=0.0, w_power=0.0, w_vel=1.0), library=lib)
+    state = place(lib.state("humanoid3d_walk.txt", 0.3), [0, 0], 0.0, velocity=[1.0, 0.0])
+    action = np.asarray(LocomotionPolicy().a_mean, float)
+    rewards = []
+    for direction in (1.0, -1.0):                     # along its velocity, then against it
+        env.reset(state, np.outer(np.arange(13) / 2.5, [direction, 0.0]))
+        rewards.append(env.step(action)[1])
+    env.close()
+    assert 0 < rewards[1] < rewards[0] <= 1
+
+
 def test_pretrained_walk_replays(env, lib, pretrained):
     rng = np.random.default_rng(3)
     up = 0
