@@ -58,7 +58,7 @@ SIM_HZ, CONTROL_HZ = 240, 30
 SUBSTEPS = SIM_HZ // CONTROL_HZ
 TASK_POINTS, TASK_DT = POINTS, 1.0 / FPS       # the case-file horizon: 13 points 0.4 s apart
 STATE_SIZE, TASK_SIZE = 197, 2 * TASK_POINTS
-_TASK_TIMES = TASK_DT * np.arange(TASK_POINTS)
+_TASK_STEPS = np.arange(TASK_POINTS) * round(TASK_DT * CONTROL_HZ)   # 0, 12, ..., 144 control steps
 CLIPS = ["humanoid3d_walk.txt", "humanoid3d_run.txt", "walker/0walk_forward.txt",
          "walker/turn_left0.txt", "walker/turn_left1.txt", "walker/turn_right0.txt",
          "walker/turn_right1.txt"]
@@ -315,6 +315,11 @@ class HumanoidEnv:
         self.trajectory = np.asarray(trajectory, float)
         self.traj_fps = fps
         self._times = np.arange(len(self.trajectory)) / fps
+        # the targets at every control step until the last task point is past the path's end
+        # (later ones hold the end): task_obs reads them instead of interpolating each step
+        self._step_targets = self.target(np.arange(int(self._times[-1] * CONTROL_HZ) + _TASK_STEPS[-1] + 2)
+                                         / CONTROL_HZ)
+        self.n = 0                                  # control steps since the reset
         self.t = 0.0
         self.phase0 = state.phase
         return self.observe()[0]
@@ -368,7 +373,7 @@ class HumanoidEnv:
         if pos is None:
             pos, orn = self.root()
         yaw = heading_yup(orn) if yaw is None else yaw
-        rel = self.target(self.t + _TASK_TIMES) - (pos[0], -pos[2])
+        rel = self._step_targets[np.minimum(self.n + _TASK_STEPS, len(self._step_targets) - 1)] - (pos[0], -pos[2])
         c, s = math.cos(yaw), math.sin(yaw)
         return (rel @ np.array([[c, -s], [s, c]])).ravel()
 
@@ -398,7 +403,8 @@ class HumanoidEnv:
                                                  forces=self.forces, positionGains=KP,
                                                  velocityGains=KD, **kw)
             pb.stepSimulation(**kw)
-        self.t += 1.0 / CONTROL_HZ
+        self.n += 1
+        self.t = self.n / CONTROL_HZ
         obs, d = self.observe()
         fell = self.fallen()
         reward, power = self._reward(d, targets) if training else (math.nan, math.nan)
