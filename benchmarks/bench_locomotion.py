@@ -87,8 +87,9 @@ def main():
     p1, p2 = ppo_rate(1, a.iterations), ppo_rate(2, a.iterations)
     print("| measure | value | ratio |\n| --- | --- | --- |")
     print(f"| raw stepSimulation + PD re-issue, control steps/s | {raw:.0f} | 1.00 |")
-    print(f"| HumanoidEnv.step (training: reward, termination), control steps/s | {full:.0f} | {full / raw:.2f} |")
-    print(f"| HumanoidEnv.step(training=False) (evaluation rollouts), control steps/s | {evaluation:.0f} | {evaluation / raw:.2f} |")
+    for name, rate in (("HumanoidEnv.step (training: + reward), control steps/s", full),
+                       ("HumanoidEnv.step(training=False) (evaluation rollouts), control steps/s", evaluation)):
+        print(f"| {name} | {rate:.0f} | {rate / raw:.2f} |")
     print(f"| PPO samples/s, 1 worker | {p1:.0f} | 1.00 |")
     print(f"| PPO samples/s, 2 workers | {p2:.0f} | {p2 / p1:.2f} |")
 

@@ -317,8 +317,8 @@ class HumanoidEnv:
         self._times = np.arange(len(self.trajectory)) / fps
         # the targets at every control step until the last task point is past the path's end
         # (later ones hold the end): task_obs reads them instead of interpolating each step
-        self._step_targets = self.target(np.arange(int(self._times[-1] * CONTROL_HZ) + _TASK_STEPS[-1] + 2)
-                                         / CONTROL_HZ)
+        steps = int(self._times[-1] * CONTROL_HZ) + _TASK_STEPS[-1] + 2
+        self._step_targets = self.target(np.arange(steps) / CONTROL_HZ)         # (steps, 2)
         self.n = 0                                  # control steps since the reset
         self.t = 0.0
         self.phase0 = state.phase
@@ -373,7 +373,8 @@ class HumanoidEnv:
         if pos is None:
             pos, orn = self.root()
         yaw = heading_yup(orn) if yaw is None else yaw
-        rel = self._step_targets[np.minimum(self.n + _TASK_STEPS, len(self._step_targets) - 1)] - (pos[0], -pos[2])
+        ahead = np.minimum(self.n + _TASK_STEPS, len(self._step_targets) - 1)
+        rel = self._step_targets[ahead] - (pos[0], -pos[2])
         c, s = math.cos(yaw), math.sin(yaw)
         return (rel @ np.array([[c, -s], [s, c]])).ravel()
 
