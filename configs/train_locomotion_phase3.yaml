@@ -1,4 +1,4 @@
-# Phase 3 of checkpoints/locomotion.pt (see checkpoints/README.md): continues the committed
+# Phase 3 (an experiment, not committed; see checkpoints/README.md): continues the committed
 # checkpoint with slow / standing episodes and real train-split paths added:
 #   python train_locomotion.py --config configs/train_locomotion_phase3.yaml
 # Real paths: the demo's train split and the two ETH/UCY recordings in no test split used here

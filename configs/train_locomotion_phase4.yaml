@@ -1,7 +1,8 @@
-# Phase 4: phase 3's settings plus the optional root-velocity reward term (w_vel), from phase 3's
-# last checkpoint (see checkpoints/README.md):
-#   python train_locomotion.py --config configs/train_locomotion_phase4.yaml
-init_from: out/locomotion_phase3_end.pt
+# Phase 4 (an experiment, not committed; see checkpoints/README.md): phase 3's settings plus the
+# optional root-velocity reward term (w_vel), from phase 3's checkpoint after 486 iterations:
+#   python train_locomotion.py --config configs/train_locomotion_phase3.yaml --iterations 486
+#   python train_locomotion.py --config configs/train_locomotion_phase4.yaml --iterations 798
+init_from: out/locomotion_phase3.pt
 out: out/locomotion_phase4.pt
 iterations: 3000
 actor_lr: 1.0e-6

@@ -50,3 +50,11 @@ def test_resampling_and_bad_rates():
         build_windows(_tracks(fps=7.0, n=80), 9, 12, 2.5)
     with pytest.raises(DataError, match="consecutive frames"):
         build_windows(_tracks(n=10), 9, 12, 2.5)
+
+
+def test_real_futures_from_one_or_several_sources(chdir_repo):
+    from common.windows import real_futures
+    one = real_futures("demo/demo_tracks.npz")
+    two = real_futures(["demo/demo_tracks.npz", "demo/demo_tracks.npz"])
+    assert one.shape[1:] == (13, 2) and np.allclose(one[:, 0], 0)
+    assert np.array_equal(two, np.concatenate([one, one]))
