@@ -1,7 +1,7 @@
-out: /tmp/p2/locomotion.pt
+out: out/exp_b.pt
 seed: 0
 iterations: 3000
-workers: 0
+workers: 1
 steps_per_worker: 1024
 horizon: 4.8
 gamma: 0.99
@@ -9,16 +9,16 @@ lam: 0.95
 clip: 0.2
 target_kl: 0.02
 epochs: 4
-minibatch: 512
+minibatch: 256
 actor_lr: 1.0e-06
-task_lr: 0.0001
+task_lr: 2.0e-05
 critic_lr: 0.001
 noise_start: 0.005
 noise_end: 0.005
 noise_anneal_iters: 200
-critic_warmup: 5
+critic_warmup: 0
 warm_start: true
-init_from: checkpoints/locomotion.pt
+init_from: out/locomotion_phase4_end.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
 heading_noise_deg: 30.0
 init_clips:
@@ -30,14 +30,20 @@ init_clips:
 - walker/turn_right1.txt
 init_poses: ''
 p_init_poses: 0.5
-real_paths: ''
-p_real_paths: 0.3
+real_paths:
+- demo/demo_tracks.npz
+- ../shared/data/eth_ucy/zara1/train/crowds_zara03_train.txt
+- ../shared/data/eth_ucy/zara1/train/uni_examples_train.txt
+p_real_paths: 0.25
 w_traj: 0.6
 w_style: 0.4
 w_power: 0.0002
+w_vel: 0.3
 max_dist: 2.0
 speed_min: 0.0
 speed_max: 2.5
 p_stop: 0.1
 p_sharp: 0.15
+p_slow: 0.15
+slow_speed: 0.3
 resume: false

@@ -7,3 +7,5 @@ real_paths: [demo/demo_tracks.npz, ../shared/data/eth_ucy/zara1/train/crowds_zar
              ../shared/data/eth_ucy/zara1/train/uni_examples_train.txt]
 poses: out/demo_poses_filtered.npz
 eth_ucy: ../shared/data/eth_ucy
+# labelled by the humanoid of the previous commits (checkpoints/locomotion_v1.pt, sha256 6779aff294d63fe3...)
+policy: checkpoints/locomotion_v1.pt

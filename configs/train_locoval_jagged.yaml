@@ -8,3 +8,5 @@ eth_ucy: ../shared/data/eth_ucy
 p_jagged: 0.2
 cache: out/locoval_pairs_jagged.npz
 out_dir: out/locoval_jagged
+# labelled by the humanoid of the previous commits (checkpoints/locomotion_v1.pt, sha256 6779aff294d63fe3...)
+policy: checkpoints/locomotion_v1.pt
