@@ -223,7 +223,8 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
 def worker(conn, cfg, parent):
     torch.set_num_threads(1)
     states = InitialStates()
-    env = HumanoidEnv(RewardConfig(cfg.w_traj, cfg.w_style, cfg.w_power, cfg.w_vel, cfg.max_dist),
+    env = HumanoidEnv(RewardConfig(w_traj=cfg.w_traj, w_style=cfg.w_style, w_power=cfg.w_power,
+                                   w_vel=cfg.w_vel, max_dist=cfg.max_dist),
                       library=states.lib)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)

@@ -432,8 +432,9 @@ class HumanoidEnv:
         power = float(np.abs(tau * w).sum() + np.abs(tau_a * wa).sum())
         r = cfg.w_traj * math.exp(-2 * d * d) + cfg.w_style * math.exp(-2 * err) - cfg.w_power * power
         if cfg.w_vel:
-            # the path's velocity now (central difference over 0.2 s) vs the root's, on the ground
-            v_path = (self.target(self.t + 0.1) - self.target(max(self.t - 0.1, 0.0))) / 0.2
+            # the path's velocity now (central difference over 0.2 s = 6 control steps) vs the root's
+            last = len(self._step_targets) - 1
+            v_path = (self._step_targets[min(self.n + 3, last)] - self._step_targets[max(self.n - 3, 0)]) / 0.2
             vx, _, vz = self.pb.getBaseVelocity(self.body, physicsClientId=self.cid)[0]
             r += cfg.w_vel * math.exp(-2 * ((vx - v_path[0]) ** 2 + (-vz - v_path[1]) ** 2))
         return r, power

@@ -89,5 +89,5 @@ def real_futures(paths, points=13, fps=2.5, split="train"):
         tracks = read_source(path, "auto", split)
         w = build_windows(tracks, 1, points - 1, fps, split=split, path=path)
         out.append(np.concatenate([w["obs"], w["pred"]], 1).astype(np.float64))
-    paths = np.concatenate(out)
-    return paths - paths[:, :1]
+    futures = np.concatenate(out)
+    return futures - futures[:, :1]
