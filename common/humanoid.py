@@ -313,14 +313,12 @@ class HumanoidEnv:
         pb.resetJointStatesMultiDof(self.body, JOINT_IDS, [list(r) for r in state.joint_rot],
                                     [list(v) for v in state.joint_vel], **kw)
         self.trajectory = np.asarray(trajectory, float)
-        self.traj_fps = fps
         self._times = np.arange(len(self.trajectory)) / fps
         # the targets at every control step until the last task point is past the path's end
         # (later ones hold the end): task_obs reads them instead of interpolating each step
         steps = int(self._times[-1] * CONTROL_HZ) + _TASK_STEPS[-1] + 2
         self._step_targets = self.target(np.arange(steps) / CONTROL_HZ)         # (steps, 2)
         self.n = 0                                  # control steps since the reset
-        self.t = 0.0
         self.phase0 = state.phase
         return self.observe()[0]
 
@@ -339,6 +337,11 @@ class HumanoidEnv:
         out[..., 0] = np.interp(t, self._times, self.trajectory[:, 0])
         out[..., 1] = np.interp(t, self._times, self.trajectory[:, 1])
         return out
+
+    @property
+    def t(self):
+        """Time since the reset [s]."""
+        return self.n / CONTROL_HZ
 
     def phase(self):
         return (self.phase0 + self.t / self.cycle) % 1.0
@@ -405,7 +408,6 @@ class HumanoidEnv:
                                                  velocityGains=KD, **kw)
             pb.stepSimulation(**kw)
         self.n += 1
-        self.t = self.n / CONTROL_HZ
         obs, d = self.observe()
         fell = self.fallen()
         reward, power = self._reward(d, targets) if training else (math.nan, math.nan)
