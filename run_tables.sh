@@ -15,6 +15,9 @@
 # (demo and eth_ucy end with `readme` too, so the README always shows what the commands wrote)
 # lambda_: the seed's 0.75 / 0.8 / 0.85, and 0.5 / 0.4, in the range our LocoVal's scores take
 # (checkpoints/README.md: the humanoid it learned from follows real paths with plausibility ~0.45).
+# Every HTP run resumes (--resume true): a finished run is picked up as it is, so rerunning a table
+# after a change retrains only what was deleted; an EmLoco run (alpha > 0) trained against another
+# LocoVal than the one named stops with a message (delete it to retrain; alpha = 0 never reads it).
 # ETH/UCY is read from $ETH_UCY (default ../shared/data/eth_ucy). Needs the committed LocoVal
 # checkpoints (checkpoints/locoval_*.pt) and, for demo, out/demo_poses_filtered.npz (run_all.sh).
 set -euo pipefail
@@ -30,20 +33,20 @@ mkdir -p out/tables results
 demo() {
     [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
     $PY train_htp.py --config configs/htp_demo.yaml --alphas "[0, 0.1, $ALPHA]" --seeds "[0, 1, 2]" \
-        --sweep-dir out/tables/demo_k1
+        --sweep-dir out/tables/demo_k1 --resume true
     cp out/tables/demo_k1/table.md results/demo_alpha.md
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
-        --sweep-dir out/tables/demo_k20
+        --sweep-dir out/tables/demo_k20 --resume true
     cp out/tables/demo_k20/table.md results/demo_k20.md
 }
 
 demo_ablations() {
     [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --loss mean --alphas "[0, $ALPHA]" \
-        --seeds "[0, 1, 2]" --sweep-dir out/tables/demo_k20_meanmse
+        --seeds "[0, 1, 2]" --sweep-dir out/tables/demo_k20_meanmse --resume true
     cp out/tables/demo_k20_meanmse/table.md results/demo_k20_meanmse.md
     $PY train_htp.py --config configs/htp_demo.yaml --obs-frames 2 --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
-        --sweep-dir out/tables/demo_momentary
+        --sweep-dir out/tables/demo_momentary --resume true
     cp out/tables/demo_momentary/table.md results/demo_momentary.md
 }
 
@@ -51,7 +54,7 @@ demo_exploit() {
     [ -f "out/tables/demo_k20/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
     $PY train_locoval.py --config configs/train_locoval_jagged.yaml           # + 20 % jagged paths
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
-        --locoval out/locoval_jagged/locoval_traj_vel_pose.pt --sweep-dir out/exp_jagged_k20
+        --locoval out/locoval_jagged/locoval_traj_vel_pose.pt --sweep-dir out/exp_jagged_k20 --resume true
     # hard-negative loop: each round labels the last EmLoco predictor's own train-split heads
     # (seed 0, 3,000 heads) by rollouts, adds them to the LocoVal's pairs and retrains both
     local prev=out/exp_jagged_k20 cases=() r
@@ -64,7 +67,7 @@ demo_exploit() {
         $PY train_locoval.py --config configs/train_locoval_hard.yaml --hard-cases "[$(IFS=,; echo "${cases[*]}")]" \
             --out-dir "out/locoval_hard$r"
         $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
-            --locoval "out/locoval_hard$r/locoval_traj_vel_pose.pt" --sweep-dir "out/exp_hard${r}_k20"
+            --locoval "out/locoval_hard$r/locoval_traj_vel_pose.pt" --sweep-dir "out/exp_hard${r}_k20" --resume true
         prev="out/exp_hard${r}_k20"
     done
     local last="hard$ROUNDS" names=() bases=() runs=("alpha = 0:out/tables/demo_k20/alpha0"
@@ -104,7 +107,6 @@ eth_ucy_zero_shot() {
         for seed in $SEEDS; do
             local out=out/tables/eth_ucy/$scene/seed$seed
             mkdir -p "$out"
-            # --resume: a finished run is picked up as it is (delete out/tables/eth_ucy to retrain)
             $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" --seed "$seed" \
                 --out "$out/htp.pt" --resume true
             $PY evaluate.py htp --checkpoint "$out/htp.pt" --out "$out/pred.npz"
@@ -133,7 +135,6 @@ eth_ucy_emloco() {
     local scene
     for scene in zara1 hotel; do
         local dir="out/tables/eth_ucy_emloco_$scene"
-        # --resume: finished runs are picked up as they are (delete the folder to retrain)
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval checkpoints/locoval_traj_vel.pt --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
             --sweep-dir "$dir" --resume true
@@ -159,7 +160,7 @@ cmu() {
     # one clip held out for test, one for validation; the others train (only 07_01, 08_09 and one
     # window of 35_17 are long enough for a 1.4 s window; the 16_41 and 09_01 clips are not)
     $PY convert_poses.py --input "$CMU_MOCAP" --scene-splits "[16_27=test, 02_03=val]" --out out/cmu_poses.npz
-    $PY train_htp.py --config configs/htp_cmu.yaml --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu
+    $PY train_htp.py --config configs/htp_cmu.yaml --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu --resume true
     cp out/tables/cmu/table.md results/cmu_mocap.md
 }
 

@@ -41,7 +41,7 @@ from tqdm import tqdm
 import evaluate
 from common.config import load_config, save_config
 from common.htp import build_model, load_windows, make_inputs, predict, rotate_inputs, validity_masks
-from common.io import DataError, atomic_torch_save, atomic_write_text, load_torch, seed_everything
+from common.io import DataError, atomic_torch_save, atomic_write_text, file_digest, load_torch, seed_everything
 from common.locoval import load_locoval, score_predictions
 
 
@@ -171,6 +171,7 @@ def train(cfg):
             raise DataError(f"{cfg.locoval}: a pose LocoVal, but {cfg.data} has no poses (use traj_vel)")
     elif cfg.alpha > 0:
         raise DataError("alpha > 0 needs a LocoVal checkpoint (--locoval)")
+    locoval_sha = file_digest(cfg.locoval) if cfg.locoval else ""
 
     model_cfg = dataclasses.replace(cfg, use_pose=use_pose, obs_frames=obs_frames)
     model = build_model(model_cfg).to(device)
@@ -182,6 +183,9 @@ def train(cfg):
         ck = load_torch(resume_path)
         if ck.get("kind") != "htp_resume":
             raise DataError(f"{resume_path}: not a train_htp.py resume checkpoint")
+        if cfg.alpha > 0 and ck.get("locoval_sha") != locoval_sha:   # alpha = 0 never reads the LocoVal
+            raise DataError(f"{resume_path}: trained against another LocoVal (sha256 {ck.get('locoval_sha')}), "
+                            f"not {cfg.locoval} (sha256 {locoval_sha}); delete it to retrain")
         model.load_state_dict(ck["model"]); opt.load_state_dict(ck["opt"])
         gen.set_state(ck["gen"]); torch.set_rng_state(ck["torch_rng"])
         start, best, best_state, rows = ck["epoch"], ck["best"], ck["best_state"], ck["rows"]
@@ -221,12 +225,14 @@ def train(cfg):
         if rank == 0:
             atomic_torch_save({"kind": "htp_resume", "model": model.state_dict(), "opt": opt.state_dict(),
                                "gen": gen.get_state(), "torch_rng": torch.get_rng_state(), "epoch": epoch + 1,
-                               "best": best, "best_state": best_state, "rows": rows}, resume_path)
+                               "best": best, "best_state": best_state, "rows": rows,
+                               "locoval_sha": locoval_sha}, resume_path)
             buf = io.StringIO(); csv.writer(buf).writerows([header, *rows])
             atomic_write_text(cfg.out + ".csv", buf.getvalue())
     if rank == 0:
         atomic_torch_save({"kind": "htp", "config": dataclasses.asdict(model_cfg), "model": best_state,
-                           "best_val": best, "epochs": cfg.epochs, "locoval": cfg.locoval}, cfg.out)
+                           "best_val": best, "epochs": cfg.epochs, "locoval": cfg.locoval,
+                           "locoval_sha": locoval_sha}, cfg.out)
         save_config(cfg, cfg.out)
     model.load_state_dict(best_state)
     return model.eval(), model_cfg, locoval

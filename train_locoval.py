@@ -31,7 +31,7 @@ from tqdm import tqdm
 import evaluate
 from common.config import load_config, save_config
 from common.humanoid import InitialStates
-from common.io import DataError, atomic_save_npz, atomic_torch_save, atomic_write_text, read_npz, seed_everything
+from common.io import DataError, atomic_save_npz, file_digest, atomic_torch_save, atomic_write_text, read_npz, seed_everything
 from common.locoval import VARIANTS, LocoVal
 from common.policy import load_policy
 from common.schema import load
@@ -120,10 +120,8 @@ def jagged(tr, rng):
 
 
 def policy_id(path):
-    with open(path, "rb") as f:
-        digest = hashlib.sha256(f.read()).hexdigest()[:16]
     _, ck = load_policy(path)
-    return f"{os.path.abspath(path)} sha256:{digest} iteration {ck.get('iteration')}"
+    return f"{os.path.abspath(path)} sha256:{file_digest(path)} iteration {ck.get('iteration')}"
 
 
 def build_cache(cfg):

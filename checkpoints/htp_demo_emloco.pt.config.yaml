@@ -26,7 +26,7 @@ lr: 0.0001
 grad_clip: 1.0
 device: auto
 out: out/tables/demo_k20/alpha1_seed0.pt
-resume: false
+resume: true
 seed: 0
 alphas: []
 seeds:

@@ -9,11 +9,13 @@ n_pairs: 12000
 n_test: 2000
 p_real: 0.3
 p_unaligned: 0.5
+p_jagged: 0.0
 p_dataset_pose: 0.5
 real_paths:
 - demo/demo_tracks.npz
 - ../shared/data/eth_ucy/zara1/train/crowds_zara03_train.txt
 - ../shared/data/eth_ucy/zara1/train/uni_examples_train.txt
+hard_cases: []
 poses: out/demo_poses_filtered.npz
 workers: 0
 hidden:

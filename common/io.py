@@ -5,6 +5,7 @@ Every array file that passes between stages is an `.npz` checked against a schem
 Writes go to a temporary file in the same folder and are renamed into place, so a crash or a bad
 input never leaves a half-written or overwritten output behind.
 """
+import hashlib
 import os
 import random
 import tempfile
@@ -26,6 +27,12 @@ def seed_everything(seed):
         torch.use_deterministic_algorithms(True, warn_only=True)
     except ImportError:
         pass
+
+
+def file_digest(path):
+    """The first 16 hex digits of a file's sha256: which checkpoint produced or judged an output."""
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()[:16]
 
 
 def _atomic(path, write):

@@ -1,5 +1,6 @@
 # The settings of the committed checkpoints/locoval_*.pt (see checkpoints/README.md):
 #   python train_locoval.py --config configs/train_locoval_committed.yaml
+# Labelled by rollouts of the committed humanoid checkpoints/locomotion.pt (sha256 a49eca257285da6c...).
 # Real train-split paths: the demo tracks' train split and the two ETH/UCY recordings that are in
 # no test split used here (zara03, uni_examples), so hotel / univ / zara1 / zara2 test futures stay
 # unseen. j0 also from the demo's converted train-split poses (run_all.sh makes them).
@@ -7,5 +8,3 @@ real_paths: [demo/demo_tracks.npz, ../shared/data/eth_ucy/zara1/train/crowds_zar
              ../shared/data/eth_ucy/zara1/train/uni_examples_train.txt]
 poses: out/demo_poses_filtered.npz
 eth_ucy: ../shared/data/eth_ucy
-# labelled by the humanoid of the previous commits (checkpoints/locomotion_v1.pt, sha256 6779aff294d63fe3...)
-policy: checkpoints/locomotion_v1.pt

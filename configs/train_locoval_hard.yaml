@@ -10,5 +10,4 @@ p_jagged: 0.2
 cache: out/locoval_pairs_jagged.npz
 hard_cases: [out/exp_hard/hard_r1.npz]
 out_dir: out/locoval_hard1
-# labelled by the humanoid of the previous commits (checkpoints/locomotion_v1.pt, sha256 6779aff294d63fe3...)
-policy: checkpoints/locomotion_v1.pt
+# labelled by the committed humanoid (checkpoints/locomotion.pt, sha256 a49eca257285da6c...)

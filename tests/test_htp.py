@@ -149,6 +149,10 @@ def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
     resumed = list(csv.DictReader(open(part / "htp.pt.csv")))
     strip = lambda rs: [{k: v for k, v in r.items() if k != "seconds"} for r in rs]
     assert strip(resumed) == strip(rows)
+    # resuming an EmLoco run against another LocoVal stops with a message (alpha = 0 never reads it)
+    other = _locoval(str(tmp_path / "other.pt"), "traj_vel")
+    with pytest.raises(DataError, match="trained against another LocoVal"):
+        train_htp.main(_args(part, data, epochs=6, alpha=0.5, locoval=other, heads=2, resume="true"))
 
 
 def test_alpha_sweep_writes_table(data, tmp_path):
