@@ -9,6 +9,8 @@
 #                                 leave-one-out split (alpha = 0)
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
+#   bash run_tables.sh eth_ucy_ensemble   experiment: zara1 / hotel EmLoco predictors trained against a
+#                                 mean of five LocoVals (seeds 0-4; after eth_ucy_emloco; ~1 h)
 #   bash run_tables.sh cmu        AMASS-style mocap (seed B.1 / Table 8) on the CMU clips: 30 fps,
 #                                 12 + 30 frames, 20 heads, EmLoco vs alpha = 0 with the filter, 3 seeds
 #   bash run_tables.sh readme     copy results/*.md into README.md between its table markers
@@ -50,6 +52,30 @@ demo_ablations() {
     cp out/tables/demo_momentary/table.md results/demo_momentary.md
 }
 
+# motion_tables OUT TITLE "LABEL:LOCOVAL ..." "NAME:BASE" ...: the test predictions of each run
+# (checkpoints BASE_seed0-2.pt) scored by each LocoVal; one motion table per LocoVal (head speed,
+# motion-primitive chi-square, mean score), written to OUT with %s replaced by its LABEL
+motion_tables() {
+    local out=$1 title=$2 judges=$3 names=() bases=() run seed base judge
+    shift 3
+    for run in "$@"; do
+        for seed in 0 1 2; do
+            base="${run#*:}_seed$seed"
+            $PY evaluate.py htp --checkpoint "$base.pt" --out "$base.pred.npz"
+            for judge in $judges; do
+                $PY evaluate.py metrics --predictions "$base.pred.npz" --locoval "${judge#*:}" --out "$base.metrics_${judge%%:*}.json"
+            done
+            names+=("${run%%:*}"); bases+=("$base")
+        done
+    done
+    for judge in $judges; do
+        local files=() label=${judge%%:*}
+        for base in "${bases[@]}"; do files+=("$base.metrics_$label.json"); done
+        $PY evaluate.py table --kind motion --row-label predictor --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
+            --names "[$(IFS=,; echo "${names[*]}")]" --out "${out//%s/$label}" --title "${title//%s/$label}"
+    done
+}
+
 demo_exploit() {
     [ -f "out/tables/demo_k20/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
     $PY train_locoval.py --config configs/train_locoval_jagged.yaml           # + 20 % jagged paths
@@ -70,28 +96,13 @@ demo_exploit() {
             --locoval "out/locoval_hard$r/locoval_traj_vel_pose.pt" --sweep-dir "out/exp_hard${r}_k20" --resume true
         prev="out/exp_hard${r}_k20"
     done
-    local last="hard$ROUNDS" names=() bases=() runs=("alpha = 0:out/tables/demo_k20/alpha0"
+    local last="hard$ROUNDS" runs=("alpha = 0:out/tables/demo_k20/alpha0"
         "alpha = $ALPHA (committed LocoVal):out/tables/demo_k20/alpha$ALPHA"
         "alpha = $ALPHA (jagged-path LocoVal):out/exp_jagged_k20/alpha$ALPHA")
     for r in $(seq 1 "$ROUNDS"); do runs+=("alpha = $ALPHA (hard negatives round $r):out/exp_hard${r}_k20/alpha$ALPHA"); done
-    local judges="committed:checkpoints/locoval_traj_vel_pose.pt $last:out/locoval_$last/locoval_traj_vel_pose.pt"
-    for run in "${runs[@]}"; do
-        for seed in 0 1 2; do
-            local base="${run#*:}_seed$seed" judge
-            $PY evaluate.py htp --checkpoint "$base.pt" --out "$base.pred.npz"
-            for judge in $judges; do
-                $PY evaluate.py metrics --predictions "$base.pred.npz" --locoval "${judge#*:}" --out "$base.metrics_${judge%%:*}.json"
-            done
-            names+=("${run%%:*}"); bases+=("$base")
-        done
-    done
-    for judge in committed "$last"; do
-        local files=() base
-        for base in "${bases[@]}"; do files+=("$base.metrics_$judge.json"); done
-        $PY evaluate.py table --kind motion --row-label predictor --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
-            --names "[$(IFS=,; echo "${names[*]}")]" --out "out/tables/demo_exploit_$judge.md" \
-            --title "Demo test split, K = 20, 60 epochs, seeds 0-2; mean LocoVal score by the $judge pose LocoVal"
-    done
+    motion_tables "out/tables/demo_exploit_%s.md" \
+        "Demo test split, K = 20, 60 epochs, seeds 0-2; mean LocoVal score by the %s pose LocoVal" \
+        "committed:checkpoints/locoval_traj_vel_pose.pt $last:out/locoval_$last/locoval_traj_vel_pose.pt" "${runs[@]}"
     { cat out/tables/demo_exploit_committed.md; echo; echo "The same predictors scored by the last (round $ROUNDS) hard-negative LocoVal:"; echo;
       grep '^|' "out/tables/demo_exploit_$last.md"; } > results/demo_exploit.md
 }
@@ -140,18 +151,27 @@ eth_ucy_emloco() {
             --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "results/eth_ucy_emloco_$scene.md"
         # head speed and motion primitives of the same checkpoints (is the gain an exploit?)
-        local names=() files=() a seed
-        for a in 0 "$ALPHA"; do
-            for seed in 0 1 2; do
-                $PY evaluate.py htp --checkpoint "$dir/alpha${a}_seed$seed.pt" --out "$dir/alpha${a}_seed$seed.pred.npz"
-                $PY evaluate.py metrics --predictions "$dir/alpha${a}_seed$seed.pred.npz" \
-                    --locoval checkpoints/locoval_traj_vel.pt --out "$dir/alpha${a}_seed$seed.metrics.json"
-                names+=("alpha = $a"); files+=("$dir/alpha${a}_seed$seed.metrics.json")
-            done
-        done
-        $PY evaluate.py table --kind motion --row-label predictor --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
-            --names "[$(IFS=,; echo "${names[*]}")]" --out "results/eth_ucy_emloco_${scene}_motion.md" \
-            --title "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the traj_vel LocoVal"
+        motion_tables "results/eth_ucy_emloco_${scene}_motion.md" \
+            "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s LocoVal" \
+            "traj_vel:checkpoints/locoval_traj_vel.pt" "alpha = 0:$dir/alpha0" "alpha = $ALPHA:$dir/alpha$ALPHA"
+    done
+}
+
+eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (after eth_ucy_emloco)
+    check_eth_ucy
+    $PY train_locoval.py --config configs/train_locoval_ensemble.yaml
+    local scene
+    for scene in zara1 hotel; do
+        local ref="out/tables/eth_ucy_emloco_$scene" dir="out/tables/eth_ucy_ensemble_$scene"
+        [ -f "$ref/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh eth_ucy_emloco first"; exit 1; }
+        $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
+            --locoval out/locoval_ensemble/locoval_traj_vel.pt --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
+            --sweep-dir "$dir" --resume true
+        motion_tables "results/eth_ucy_ensemble_${scene}_%s.md" \
+            "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s traj_vel LocoVal" \
+            "committed:checkpoints/locoval_traj_vel.pt ensemble:out/locoval_ensemble/locoval_traj_vel.pt" \
+            "alpha = 0:$ref/alpha0" "alpha = $ALPHA (committed LocoVal):$ref/alpha$ALPHA" \
+            "alpha = $ALPHA (ensemble of 5 LocoVals):$dir/alpha$ALPHA"
     done
 }
 
@@ -186,8 +206,9 @@ case "${1:-}" in
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
     eth_ucy_emloco) eth_ucy_emloco; readme ;;
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
+    eth_ucy_ensemble) eth_ucy_ensemble; readme ;;
     cmu) cmu; readme ;;
     all) demo; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {demo|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
 esac

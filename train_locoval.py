@@ -17,7 +17,8 @@ by a rollout of the frozen policy (evaluate.py locomotion): the measured plausib
     p = (1/S) sum_s exp(-2 d_s^2), d_s := inf after a fall.
 The LocoVal (common/locoval.py) is trained on canonicalised inputs with the binary cross-entropy
 to the soft label p, AdamW lr 1e-3 with cosine annealing (seed A.2); a validation split is drawn
-within each source and the best epoch is kept.
+within each source and the best epoch is kept. `ensemble: N` trains N networks per variant
+(seeds seed ... seed + N - 1) into one checkpoint that scores their mean (common/locoval.py).
 """
 import dataclasses
 import hashlib
@@ -32,7 +33,7 @@ import evaluate
 from common.config import load_config, save_config
 from common.humanoid import InitialStates
 from common.io import DataError, atomic_save_npz, file_digest, atomic_torch_save, atomic_write_text, read_npz, seed_everything
-from common.locoval import VARIANTS, LocoVal
+from common.locoval import VARIANTS, LocoVal, LocoValEnsemble
 from common.policy import load_policy
 from common.schema import load
 from common.skeletons import heading_aligned
@@ -62,6 +63,8 @@ class Config:
     poses: str = ""                  # converted poses .npz: j0 also from its train-split poses
     workers: int = 0
     hidden: tuple = (256, 256)
+    ensemble: int = 1                # networks per variant (seeds seed, seed + 1, ...), scored by
+                                     # their mean: harder for an EmLoco predictor to exploit
     lr: float = 1e-3                 # seed
     weight_decay: float = 1e-4
     epochs: int = 150
@@ -124,12 +127,19 @@ def policy_id(path):
     return f"{os.path.abspath(path)} sha256:{file_digest(path)} iteration {ck.get('iteration')}"
 
 
+def same_policy(a, b):
+    """Two policy ids name the same weights: the same sha256 and iteration (the path may differ,
+    e.g. another checkout or a renamed file)."""
+    weights = lambda pid: str(pid).partition(" sha256:")[2]
+    return weights(a) != "" and weights(a) == weights(b)
+
+
 def build_cache(cfg):
     """Sample and label the training and held-out pairs, or reuse the cache if it matches."""
     pid = policy_id(cfg.policy)
     if os.path.exists(cfg.cache):
         data = read_npz(cfg.cache)
-        if str(data.get("policy")) == pid and len(data["train_traj"]) == cfg.n_pairs \
+        if same_policy(data.get("policy"), pid) and len(data["train_traj"]) == cfg.n_pairs \
                 and len(data["test_traj"]) == cfg.n_test:
             print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
             return data
@@ -163,7 +173,7 @@ def label_hard_cases(cfg, path, policy):
     digest = hashlib.sha256(b"".join(np.ascontiguousarray(a, np.float64).tobytes() for a in (traj, vel, pose)))
     cache = f"{os.path.splitext(cfg.cache)[0]}_hard_{digest.hexdigest()[:16]}.npz"
     hard = read_npz(cache) if os.path.exists(cache) else {}
-    if str(hard.get("policy")) != policy:
+    if not same_policy(hard.get("policy"), policy):
         out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, cfg.seed + 2_000_000)
         hard = {"policy": np.asarray(policy), "traj": traj, "vel": vel, "pose": pose, **out}
         atomic_save_npz(cache, **hard)
@@ -332,6 +342,8 @@ def figures(cfg, models, data, states):
 def main(argv=None):
     cfg = load_config(Config, argv, __doc__.splitlines()[0], "configs/train_locoval.yaml")
     seed_everything(cfg.seed)
+    if cfg.ensemble < 1:
+        raise DataError(f"ensemble {cfg.ensemble}: needs at least one network per variant")
     bad = set(cfg.variants) - set(VARIANTS)
     if bad:
         raise DataError(f"unknown LocoVal variant(s) {sorted(bad)}; known: {list(VARIANTS)}")
@@ -349,16 +361,29 @@ def main(argv=None):
     models = {}
     y, success = data["test_plausibility"], data["test_success"]
     for variant in cfg.variants:
-        model, best, rows = train_variant(cfg, variant, data, train_idx, val_idx)
+        if cfg.ensemble == 1:
+            model, best, rows = train_variant(cfg, variant, data, train_idx, val_idx)
+            weights, header = {"model": model.state_dict()}, "epoch,train_bce,val_bce"
+        else:                                       # members differ by seed (init, batch order)
+            members, rows = [], []
+            for i in range(cfg.ensemble):
+                member, _, member_rows = train_variant(dataclasses.replace(cfg, seed=cfg.seed + i), variant,
+                                                       data, train_idx, val_idx)
+                members.append(member); rows += [f"{i},{r}" for r in member_rows]
+            model = LocoValEnsemble(members).eval()
+            va = tensors(data, "train", val_idx)
+            with torch.no_grad():
+                best = torch.nn.functional.binary_cross_entropy(
+                    model(va["traj"], va["vel"], va["pose"]), va["plausibility"]).item()
+            weights, header = {"members": [m.state_dict() for m in members]}, "member,epoch,train_bce,val_bce"
         p = predict(model, data, "test")
         m = {"val_bce": best, "test_spearman": spearman(p, y), "test_auc_success": roc_auc(p, success),
              "test_mae": float(np.abs(p - y).mean())}
         report["variants"][variant] = m
         path = os.path.join(cfg.out_dir, f"locoval_{variant}.pt")
-        atomic_torch_save({"kind": "locoval", "variant": variant, "hidden": list(cfg.hidden),
-                           "model": model.state_dict(), "policy": str(data["policy"]),
-                           "config": dataclasses.asdict(cfg), "metrics": m}, path)
-        atomic_write_text(path + ".csv", "epoch,train_bce,val_bce\n" + "\n".join(rows) + "\n")
+        atomic_torch_save({"kind": "locoval", "variant": variant, "hidden": list(cfg.hidden), **weights,
+                           "policy": str(data["policy"]), "config": dataclasses.asdict(cfg), "metrics": m}, path)
+        atomic_write_text(path + ".csv", header + "\n" + "\n".join(rows) + "\n")
         save_config(cfg, path)
         models[variant] = model
         print(f"  {variant}: held-out Spearman {m['test_spearman']:.3f}, AUC(success) "

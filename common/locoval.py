@@ -12,7 +12,8 @@ facing (hip and shoulder axes) when j0 is given, else the direction of v_root0 w
 The official code divides by the first step, which is zero for a standing start.
 
 Variants: 'traj' (tau_f only), 'traj_vel' (+ v_root0; for data without poses, e.g. ETH/UCY),
-'traj_vel_pose' (+ j0, SMPL-24 pelvis-relative joints).
+'traj_vel_pose' (+ j0, SMPL-24 pelvis-relative joints). An ensemble (`LocoValEnsemble`, several
+networks of one variant) scores the mean of its members.
 """
 import math
 
@@ -141,18 +142,40 @@ class LocoVal(nn.Module):
     forward = score
 
 
+class LocoValEnsemble(nn.Module):
+    """Several LocoVals of one variant (trained with different seeds); the score is their mean.
+    An EmLoco predictor drives its heads into whatever blind spot the network it is trained
+    against has; the members' blind spots differ, so their mean is much harder to exploit."""
+
+    def __init__(self, members):
+        super().__init__()
+        self.members = nn.ModuleList(members)
+        self.variant = members[0].variant
+
+    def score(self, tau_f, v_root0=None, j0=None):
+        return torch.stack([m.score(tau_f, v_root0, j0) for m in self.members]).mean(0)
+
+    forward = score
+
+
 def load_locoval(path, variant=None):
-    """A frozen LocoVal (eval mode, no gradients into its weights) from train_locoval.py."""
+    """A frozen LocoVal (eval mode, no gradients into its weights) from train_locoval.py: one
+    network (`model`: its weights) or an ensemble (`members`: a list of them)."""
     ck = load_torch(path)
     if not isinstance(ck, dict) or ck.get("kind") != "locoval":
         raise DataError(f"{path}: not a LocoVal checkpoint (made by train_locoval.py)")
     if variant is not None and ck["variant"] != variant:
         raise DataError(f"{path}: this LocoVal is the '{ck['variant']}' variant, "
                         f"'{variant}' was asked for")
-    model = LocoVal(ck["variant"], tuple(ck["hidden"]))
+    states = ck["members"] if "members" in ck else [ck.get("model")]
+    if not states:
+        raise DataError(f"{path}: an ensemble LocoVal without members")
+    nets = [LocoVal(ck["variant"], tuple(ck["hidden"])) for _ in states]
     try:
-        model.load_state_dict(ck["model"])
-    except (RuntimeError, KeyError) as e:
+        for net, state in zip(nets, states):
+            net.load_state_dict(state)
+    except (RuntimeError, KeyError, TypeError, AttributeError) as e:
         raise DataError(f"{path}: LocoVal weights do not fit ({e})") from None
+    model = nets[0] if "members" not in ck else LocoValEnsemble(nets)
     return model.eval().requires_grad_(False)
 

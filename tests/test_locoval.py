@@ -6,7 +6,7 @@ import torch
 import evaluate
 import train_locoval
 from common.io import DataError, atomic_save_npz
-from common.locoval import VARIANTS, LocoVal, heading, inputs_from_predictions, load_locoval
+from common.locoval import VARIANTS, LocoVal, LocoValEnsemble, heading, inputs_from_predictions, load_locoval
 
 
 def _inputs(n=6, seed=0):
@@ -87,6 +87,12 @@ def test_loading_checks_variant_and_kind(tmp_path):
     torch.save({"kind": "locomotion_policy"}, path)
     with pytest.raises(DataError, match="not a LocoVal checkpoint"):
         load_locoval(str(path))
+    torch.save({"kind": "locoval", "variant": "traj", "hidden": [256, 256], "members": []}, path)
+    with pytest.raises(DataError, match="without members"):
+        load_locoval(str(path))
+    torch.save({"kind": "locoval", "variant": "traj", "hidden": [256, 256], "members": [{"mean": 1}]}, path)
+    with pytest.raises(DataError, match="weights do not fit"):
+        load_locoval(str(path))
     with pytest.raises(ValueError, match="needs v_root0"):
         LocoVal("traj_vel")(torch.zeros(1, 13, 2))
 
@@ -118,6 +124,11 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
     mtime = (tmp_path / "pairs.npz").stat().st_mtime
     train_locoval.main(args)                                        # reuses the labels
     assert (tmp_path / "pairs.npz").stat().st_mtime == mtime
+    moved = tmp_path / "moved" / "p.pt"                             # the same weights elsewhere
+    moved.parent.mkdir()
+    moved.write_bytes(policy.read_bytes())
+    train_locoval.main(args + ["--policy", str(moved), "--variants", "[traj]"])
+    assert (tmp_path / "pairs.npz").stat().st_mtime == mtime
     # hard cases: labelled by rollouts (cached beside the pairs) and added to the training pairs
     hard = tmp_path / "hard.npz"
     atomic_save_npz(hard, trajectory=cache["test_traj"][:6], velocity=cache["test_vel"][:6],
@@ -125,6 +136,16 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
     report = train_locoval.main(args + ["--hard-cases", f"[{hard}]", "--variants", "[traj]"])
     assert report["pairs"] == 24 + 6 and len(list(tmp_path.glob("pairs_hard_*.npz"))) == 1
     assert (tmp_path / "pairs.npz").stat().st_mtime == mtime                # base labels reused
+    # an ensemble: one checkpoint, members of different seeds, scored by their mean
+    ens = tmp_path / "ens"
+    report = train_locoval.main(args + ["--ensemble", "2", "--variants", "[traj_vel]", "--out-dir", str(ens)])
+    model = load_locoval(str(ens / "locoval_traj_vel.pt"), "traj_vel")
+    assert isinstance(model, LocoValEnsemble) and len(model.members) == 2
+    a, b = (m.net[0].weight for m in model.members)
+    assert not torch.equal(a, b)
+    tau, v = torch.as_tensor(cache["test_traj"], dtype=torch.float32), torch.as_tensor(cache["test_vel"], dtype=torch.float32)
+    assert torch.allclose(model(tau, v), (model.members[0](tau, v) + model.members[1](tau, v)) / 2)
+    assert not any(p.requires_grad for p in model.parameters())
     cases = tmp_path / "cases.npz"
     atomic_save_npz(cases, trajectory=cache["test_traj"], velocity=cache["test_vel"])
     out = evaluate.main(["score", "--checkpoint", str(tmp_path / "locoval_traj_vel.pt"),
