@@ -159,11 +159,13 @@ eth_ucy_emloco() {
 
 eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (after eth_ucy_emloco)
     check_eth_ucy
-    $PY train_locoval.py --config configs/train_locoval_ensemble.yaml
     local scene
     for scene in zara1 hotel; do
+        [ -f "out/tables/eth_ucy_emloco_$scene/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh eth_ucy_emloco first"; exit 1; }
+    done
+    $PY train_locoval.py --config configs/train_locoval_ensemble.yaml
+    for scene in zara1 hotel; do
         local ref="out/tables/eth_ucy_emloco_$scene" dir="out/tables/eth_ucy_ensemble_$scene"
-        [ -f "$ref/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh eth_ucy_emloco first"; exit 1; }
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval out/locoval_ensemble/locoval_traj_vel.pt --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
             --sweep-dir "$dir" --resume true
