@@ -32,7 +32,7 @@ from tqdm import tqdm
 import evaluate
 from common.config import load_config, save_config
 from common.humanoid import InitialStates
-from common.io import DataError, atomic_save_npz, file_digest, atomic_torch_save, atomic_write_text, read_npz, seed_everything
+from common.io import DataError, atomic_save_npz, atomic_torch_save, atomic_write_text, file_digest, read_npz, seed_everything
 from common.locoval import VARIANTS, LocoVal, LocoValEnsemble
 from common.policy import load_policy
 from common.schema import load

@@ -1,0 +1,27 @@
+metrics:
+- out/tables/eth_ucy_emloco_hotel/alpha0_seed0.metrics_ensemble.json
+- out/tables/eth_ucy_emloco_hotel/alpha0_seed1.metrics_ensemble.json
+- out/tables/eth_ucy_emloco_hotel/alpha0_seed2.metrics_ensemble.json
+- out/tables/eth_ucy_emloco_hotel/alpha1_seed0.metrics_ensemble.json
+- out/tables/eth_ucy_emloco_hotel/alpha1_seed1.metrics_ensemble.json
+- out/tables/eth_ucy_emloco_hotel/alpha1_seed2.metrics_ensemble.json
+- out/tables/eth_ucy_ensemble_hotel/alpha1_seed0.metrics_ensemble.json
+- out/tables/eth_ucy_ensemble_hotel/alpha1_seed1.metrics_ensemble.json
+- out/tables/eth_ucy_ensemble_hotel/alpha1_seed2.metrics_ensemble.json
+names:
+- alpha = 0
+- alpha = 0
+- alpha = 0
+- alpha = 1 (committed LocoVal)
+- alpha = 1 (committed LocoVal)
+- alpha = 1 (committed LocoVal)
+- alpha = 1 (ensemble of 5 LocoVals)
+- alpha = 1 (ensemble of 5 LocoVals)
+- alpha = 1 (ensemble of 5 LocoVals)
+title: hotel test split, K = 20, 6 epochs, seeds 0-2; mean score by the ensemble traj_vel
+  LocoVal
+row_label: predictor
+kind: motion
+mean: false
+out: results/eth_ucy_ensemble_hotel_ensemble.md
+seed: 0
