@@ -7,7 +7,8 @@
 #                                 head speed and motion-primitive chi-square (needs `demo` first; ~1 h)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
 #                                 leave-one-out split (alpha = 0)
-#   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds
+#   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
+#                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1)
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
 #   bash run_tables.sh eth_ucy_ensemble   experiment: zara1 / hotel EmLoco predictors trained against a
 #                                 mean of five LocoVals (seeds 0-4; after eth_ucy_emloco; ~1 h)
@@ -30,6 +31,7 @@ CMU_MOCAP=${CMU_MOCAP:-../shared/data/cmu_mocap}
 ALPHA=${ALPHA:-1}                       # the chosen EmLoco weight (see results/demo_alpha.md)
 ROUNDS=${ROUNDS:-4}                     # demo_exploit: hard-negative rounds
 SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot: the seeds trained (one predictor per seed and split)
+SCENES=${SCENES:-zara1 hotel}           # eth_ucy_emloco / eth_ucy_ensemble: the scenes (one run each may go in parallel)
 mkdir -p out/tables results
 
 demo() {
@@ -144,27 +146,38 @@ eth_ucy_zero_shot() {
 eth_ucy_emloco() {
     check_eth_ucy
     local scene
-    for scene in zara1 hotel; do
-        local dir="out/tables/eth_ucy_emloco_$scene"
+    for scene in $SCENES; do
+        local dir="out/tables/eth_ucy_emloco_$scene" chosen
+        # alpha chosen on the validation split: seed 0 of each alpha (results/eth_ucy_alpha_<scene>.md),
+        # the alpha > 0 of lowest validation minADE, then 3 seeds of alpha = 0, it and $ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval checkpoints/locoval_traj_vel.pt --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
+            --locoval checkpoints/locoval_traj_vel.pt --alphas "[0, 0.03, 0.1, 0.3, $ALPHA]" --seeds "[0]" \
+            --sweep-dir "$dir" --resume true
+        cp "$dir/table.md" "results/eth_ucy_alpha_$scene.md"
+        chosen=$($PY -c 'import json, sys; runs = [r for r in json.load(open(sys.argv[1]))["runs"] if r["alpha"] > 0]
+print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
+        echo "run_tables: $scene: alpha = $chosen chosen on validation"
+        local alphas="0, $chosen" runs=("alpha = 0:$dir/alpha0" "alpha = $chosen (chosen on validation):$dir/alpha$chosen")
+        if [ "$chosen" != "$ALPHA" ]; then alphas="$alphas, $ALPHA"; runs+=("alpha = $ALPHA:$dir/alpha$ALPHA"); fi
+        $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
+            --locoval checkpoints/locoval_traj_vel.pt --alphas "[$alphas]" --seeds "[0, 1, 2]" \
             --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "results/eth_ucy_emloco_$scene.md"
         # head speed and motion primitives of the same checkpoints (is the gain an exploit?)
         motion_tables "results/eth_ucy_emloco_${scene}_motion.md" \
             "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s LocoVal" \
-            "traj_vel:checkpoints/locoval_traj_vel.pt" "alpha = 0:$dir/alpha0" "alpha = $ALPHA:$dir/alpha$ALPHA"
+            "traj_vel:checkpoints/locoval_traj_vel.pt" "${runs[@]}"
     done
 }
 
 eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (after eth_ucy_emloco)
     check_eth_ucy
     local scene
-    for scene in zara1 hotel; do
+    for scene in $SCENES; do
         [ -f "out/tables/eth_ucy_emloco_$scene/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh eth_ucy_emloco first"; exit 1; }
     done
     $PY train_locoval.py --config configs/train_locoval_ensemble.yaml
-    for scene in zara1 hotel; do
+    for scene in $SCENES; do
         local ref="out/tables/eth_ucy_emloco_$scene" dir="out/tables/eth_ucy_ensemble_$scene"
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval out/locoval_ensemble/locoval_traj_vel.pt --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \

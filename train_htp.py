@@ -256,7 +256,7 @@ def sweep(cfg):
             run = dataclasses.replace(cfg, alpha=float(alpha), seed=int(seed), out=out, alphas=())
             model, model_cfg, locoval = train(run)
             runs.append({"alpha": float(alpha), "seed": int(seed), "checkpoint": out,
-                         **test_metrics(model, model_cfg, locoval)})
+                         "val": float(load_torch(out)["best_val"]), **test_metrics(model, model_cfg, locoval)})
     table = sweep_table(cfg, runs)
     os.makedirs(cfg.sweep_dir, exist_ok=True)
     atomic_write_text(os.path.join(cfg.sweep_dir, "table.json"), json.dumps({"config": dataclasses.asdict(cfg), "runs": runs}, indent=1))
@@ -267,17 +267,19 @@ def sweep(cfg):
 
 
 def sweep_table(cfg, runs):
-    """Markdown: per alpha, mean +- std over seeds of the test metrics (and with the filter)."""
+    """Markdown: per alpha, mean +- std over seeds of the test metrics (and with the filter), and
+    the validation metric the checkpoints were chosen on (choose alpha on it, not on test)."""
+    val_key = "minADE" if cfg.heads > 1 and cfg.loss == "min" else "ADE"
     keys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + (["score"] if cfg.locoval else [])
     fkeys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + ["rejected_ADE", "rejected_FDE"]
     ms = lambda v: "—" if np.isnan(v).all() else f"{np.nanmean(v):.3f} ± {np.nanstd(v):.3f}"
     lines = [f"Test split of `{cfg.data}`, K = {cfg.heads}, obs {cfg.obs_frames or cfg.obs_len} frames, "
              f"{cfg.epochs} epochs, seeds {list(cfg.seeds)} (mean ± std over seeds).", "",
-             "| alpha | " + " | ".join(k.replace("score", "mean LocoVal score") for k in keys) + " |",
-             "|" + " --- |" * (len(keys) + 1)]
+             "| alpha | " + " | ".join(k.replace("score", "mean LocoVal score") for k in keys) + f" | validation {val_key} |",
+             "|" + " --- |" * (len(keys) + 2)]
     for a in cfg.alphas:
         rs = [r for r in runs if r["alpha"] == float(a)]
-        lines.append(f"| {a:g} | " + " | ".join(ms([r[k] for r in rs]) for k in keys) + " |")
+        lines.append(f"| {a:g} | " + " | ".join(ms([r[k] for r in rs]) for k in keys) + f" | {ms([r['val'] for r in rs])} |")
     if cfg.locoval and cfg.heads > 1:                             # K = 1: the filter keeps the head
         lines += ["", f"With the LocoVal filter (lambda_ = {cfg.lambda_:g}; a sample with no head passing keeps its best-scored head):", "",
                   "| alpha | " + " | ".join(k.replace("_", " ") for k in fkeys) + " | rejected heads |",

@@ -49,9 +49,9 @@ STYLE_W = np.array([0.10416, 0.0625, 0.10416, 0.0625, 0.041666, 0.0625, 0.0416, 
 SPHERICAL = [k for k, d in enumerate(DOFS) if d == 4]
 REVOLUTE = [k for k, d in enumerate(DOFS) if d == 1]
 _COLS = np.cumsum([0] + DOFS[:-1]).tolist()             # first action column of each joint
-KP_SPH, KD_SPH, MF_SPH = (np.asarray(x, float)[SPHERICAL, None] for x in (KP, KD, MAX_FORCE))   # (8, 1)
-KP_REV, KD_REV, MF_REV = (np.asarray(x, float)[REVOLUTE] for x in (KP, KD, MAX_FORCE))          # (4,)
-STYLE_W_SPH, STYLE_W_REV = STYLE_W[SPHERICAL], STYLE_W[REVOLUTE]
+# (joint, kp, kd, max force, style weight) per spherical / revolute joint, for the reward
+_SPHERICAL_GAINS = [(k, KP[k], KD[k], MAX_FORCE[k], float(STYLE_W[k])) for k in SPHERICAL]
+_REVOLUTE_GAINS = [(k, KP[k], KD[k], MAX_FORCE[k], float(STYLE_W[k])) for k in REVOLUTE]
 _ALL_LINKS = list(range(15))
 FEET = {PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")}
 SIM_HZ, CONTROL_HZ = 240, 30
@@ -85,7 +85,7 @@ _QMUL = _qmul_table()
 
 
 def qmul(a, b):
-    """Hamilton product of quaternions (..., 4); one matrix product (this is the step's hot path)."""
+    """Hamilton product of quaternions (..., 4), as one matrix product."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     if a.shape != b.shape:
         a, b = np.broadcast_arrays(a, b)
@@ -296,8 +296,8 @@ class HumanoidEnv:
         self.cycle = self.library.duration(style_clip)
         # style reference: the clip's joint rotations at 240 points of its cycle
         ref = [self.library.state(style_clip, self.cycle * k / 240) for k in range(240)]
-        self.ref_quat = np.array([[r.joint_rot[k] for k in SPHERICAL] for r in ref])    # (240, 8, 4)
-        self.ref_angle = np.array([[r.joint_rot[k][0] for k in REVOLUTE] for r in ref])  # (240, 4)
+        self.ref_quat = np.array([[r.joint_rot[k] for k in SPHERICAL] for r in ref]).tolist()    # (240, 8, 4)
+        self.ref_angle = np.array([[r.joint_rot[k][0] for k in REVOLUTE] for r in ref]).tolist()  # (240, 4)
         self.trajectory = None
 
     def close(self):
@@ -354,30 +354,30 @@ class HumanoidEnv:
             pos, orn = self.root()
         h = heading_yup(orn) if h is None else h
         c, s = math.cos(h), math.sin(h)
-        rot_t = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])  # (rotation by -h about y)^T
         ch, sh = math.cos(h / 2), math.sin(h / 2)
-        # qyaw(-h) * q for rows q = (x, y, z, w), written as (w, x, y, z): one (4, 4) matrix
-        turn = np.array([[0.0, ch, 0.0, sh], [sh, 0.0, ch, 0.0], [0.0, -sh, 0.0, ch],
-                         [ch, 0.0, -sh, 0.0]])
+        # one (13, 13) block matrix turns a link's row (x y z | qx qy qz qw | v | omega) into the
+        # heading frame: vectors by (rotation by -h about y)^T, the quaternion by qyaw(-h) * q
+        # written as (w, x, y, z)
+        rot_t = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+        m = np.zeros((13, 13))
+        m[0:3, 0:3] = m[7:10, 7:10] = m[10:13, 10:13] = rot_t
+        m[3:7, 3:7] = [[0.0, ch, 0.0, sh], [sh, 0.0, ch, 0.0], [0.0, -sh, 0.0, ch], [ch, 0.0, -sh, 0.0]]
         links = self.pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
                                       computeForwardKinematics=1, physicsClientId=self.cid)
         ls = np.array([l[0] + l[1] + l[6] + l[7] for l in links])       # (15, 13)
-        out = np.empty(STATE_SIZE)
-        out[0], out[1] = self.phase(), pos[1]
-        pq = out[2:107].reshape(15, 7)
-        pq[:, :3] = (ls[:, :3] - pos) @ rot_t
-        q = ls[:, 3:7] @ turn                                             # (15, 4) w x y z
-        pq[:, 3:] = q * np.where(q[:, :1] < 0, -1.0, 1.0)
-        out[107:].reshape(30, 3)[:] = ls[:, 7:].reshape(30, 3) @ rot_t   # linear, angular per link
-        return out
+        ls[:, :3] -= pos
+        ls = ls @ m
+        ls[ls[:, 3] < 0, 3:7] *= -1                                       # w >= 0
+        return np.concatenate([(self.phase(), pos[1]), ls[:, :7].ravel(), ls[:, 7:].ravel()])
 
     def task_obs(self, pos=None, orn=None, yaw=None):
         """Targets 0, 0.4, ..., 4.8 s ahead relative to the root in the heading frame (26,)."""
         if pos is None:
             pos, orn = self.root()
         yaw = heading_yup(orn) if yaw is None else yaw
-        ahead = np.minimum(self.n + _TASK_STEPS, len(self._step_targets) - 1)
-        rel = self._step_targets[ahead] - (pos[0], -pos[2])
+        # past the path's end every target is its last point: start no later than the last slice
+        n = min(self.n, len(self._step_targets) - _TASK_STEPS[-1] - 1)
+        rel = self._step_targets[n:n + _TASK_STEPS[-1] + 1:_TASK_STEPS[1]] - (pos[0], -pos[2])
         c, s = math.cos(yaw), math.sin(yaw)
         return (rel @ np.array([[c, -s], [s, c]])).ravel()
 
@@ -415,28 +415,36 @@ class HumanoidEnv:
         return obs, reward, done, {"dist": d, "fell": fell, "power": power}
 
     def _reward(self, d, targets):
-        """PACER's reward, d = distance to the target, targets = this step's PD targets."""
+        """PACER's reward, d = distance to the target, targets = this step's PD targets. Plain floats
+        over the 12 joints: three times as fast as numpy on arrays this small (the step's hot path)."""
         cfg = self.reward_cfg
         states = self.pb.getJointStatesMultiDof(self.body, JOINT_IDS, physicsClientId=self.cid)
-        sph = np.array([states[k][0] + states[k][1] for k in SPHERICAL])    # (8, 7)
-        rev = np.array([states[k][0] + states[k][1] for k in REVOLUTE])     # (4, 2)
-        q, w, a, wa = sph[:, :4], sph[:, 4:], rev[:, 0], rev[:, 1]
         i = int(self.phase() * 240) % 240
-        # angle of q^-1 r = 2 acos |q . r|
-        ang = 2 * np.arccos(np.minimum(np.abs((q * self.ref_quat[i]).sum(-1)), 1.0))
-        err = STYLE_W_SPH @ ang ** 2 + STYLE_W_REV @ (a - self.ref_angle[i]) ** 2
-        quat = np.array([targets[k] for k in SPHERICAL])                    # (8, 4)
-        angle = np.array([targets[k][0] for k in REVOLUTE])                 # (4,)
-        q[:, :3] *= -1                                                      # q^-1
-        # np.minimum / np.maximum: np.clip's dispatch costs several times more on arrays this small
-        tau = np.maximum(np.minimum(KP_SPH * qlog(qmul(q, quat)) - KD_SPH * w, MF_SPH), -MF_SPH)
-        tau_a = np.maximum(np.minimum(KP_REV * (angle - a) - KD_REV * wa, MF_REV), -MF_REV)
-        power = float(np.abs(tau * w).sum() + np.abs(tau_a * wa).sum())
+        ref_quat, ref_angle = self.ref_quat[i], self.ref_angle[i]
+        err = power = 0.0
+        for j, (k, kp, kd, limit, weight) in enumerate(_SPHERICAL_GAINS):
+            (x, y, z, w), omega = states[k][0], states[k][1]
+            rx, ry, rz, rw = ref_quat[j]
+            dot = min(abs(x * rx + y * ry + z * rz + w * rw), 1.0)     # angle of q^-1 r = 2 acos |q . r|
+            err += weight * (2 * math.acos(dot)) ** 2
+            tx, ty, tz, tw = targets[k]
+            ex, ey, ez = w * tx - x * tw - y * tz + z * ty, w * ty - y * tw - z * tx + x * tz, \
+                w * tz - z * tw - x * ty + y * tx                      # q^-1 t = (e, ew)
+            ew = w * tw + x * tx + y * ty + z * tz
+            sin = math.sqrt(ex * ex + ey * ey + ez * ez)
+            # PD torque on the axis * angle of q^-1 t, the short way round
+            f = math.copysign(2 * math.atan2(sin, abs(ew)) / max(sin, 1e-12), ew)
+            for e, om in zip((ex, ey, ez), omega):
+                power += abs(max(min(kp * e * f - kd * om, limit), -limit) * om)
+        for j, (k, kp, kd, limit, weight) in enumerate(_REVOLUTE_GAINS):
+            (a,), (om,) = states[k][0], states[k][1]
+            err += weight * (a - ref_angle[j]) ** 2
+            power += abs(max(min(kp * (targets[k][0] - a) - kd * om, limit), -limit) * om)
         r = cfg.w_traj * math.exp(-2 * d * d) + cfg.w_style * math.exp(-2 * err) - cfg.w_power * power
         if cfg.w_vel:
             # the path's velocity now (central difference over 0.2 s = 6 control steps) vs the root's
             last = len(self._step_targets) - 1
-            v_path = (self._step_targets[min(self.n + 3, last)] - self._step_targets[max(self.n - 3, 0)]) / 0.2
+            (ax, ay), (bx, by) = self._step_targets[max(self.n - 3, 0)], self._step_targets[min(self.n + 3, last)]
             vx, _, vz = self.pb.getBaseVelocity(self.body, physicsClientId=self.cid)[0]
-            r += cfg.w_vel * math.exp(-2 * ((vx - v_path[0]) ** 2 + (-vz - v_path[1]) ** 2))
+            r += cfg.w_vel * math.exp(-2 * ((vx - (bx - ax) / 0.2) ** 2 + (-vz - (by - ay) / 0.2) ** 2))
         return r, power
