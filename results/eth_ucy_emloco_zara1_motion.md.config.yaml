@@ -1,14 +1,20 @@
 metrics:
-- out/tables/eth_ucy_emloco_zara1/alpha0_seed0.metrics.json
-- out/tables/eth_ucy_emloco_zara1/alpha0_seed1.metrics.json
-- out/tables/eth_ucy_emloco_zara1/alpha0_seed2.metrics.json
-- out/tables/eth_ucy_emloco_zara1/alpha1_seed0.metrics.json
-- out/tables/eth_ucy_emloco_zara1/alpha1_seed1.metrics.json
-- out/tables/eth_ucy_emloco_zara1/alpha1_seed2.metrics.json
+- out/tables/eth_ucy_emloco_zara1/alpha0_seed0.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha0_seed1.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha0_seed2.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha0.1_seed0.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha0.1_seed1.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha0.1_seed2.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha1_seed0.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha1_seed1.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_zara1/alpha1_seed2.metrics_traj_vel.json
 names:
 - alpha = 0
 - alpha = 0
 - alpha = 0
+- alpha = 0.1 (chosen on validation)
+- alpha = 0.1 (chosen on validation)
+- alpha = 0.1 (chosen on validation)
 - alpha = 1
 - alpha = 1
 - alpha = 1
