@@ -1,6 +1,7 @@
 """The HTP network and train_htp.py: shapes, masking levels, the frozen LocoVal in the EmLoco loss,
 momentary observation, a tiny training run, resume, the alpha sweep and the DDP path (gloo)."""
 import csv
+import json
 import os
 import subprocess
 import sys
@@ -162,6 +163,10 @@ def test_alpha_sweep_writes_table(data, tmp_path):
     table = open(tmp_path / "sweep" / "table.md").read()
     assert "| 0 |" in table and "| 1 |" in table and "+ filter" in table
     assert len([f for f in os.listdir(tmp_path / "sweep") if f.endswith("_seed1.pt")]) == 2
+    # each run records the validation metric its checkpoint was chosen on (to choose alpha on)
+    runs = json.load(open(tmp_path / "sweep" / "table.json"))["runs"]
+    assert "validation minADE" in table
+    assert all(r["val"] == pytest.approx(float(torch.load(r["checkpoint"], weights_only=False)["best_val"])) for r in runs)
 
 
 def test_bad_settings_stop_clearly(data, tmp_path):
