@@ -21,6 +21,9 @@
 # Every HTP run resumes (--resume true): a finished run is picked up as it is, so rerunning a table
 # after a change retrains only what was deleted; an EmLoco run (alpha > 0) trained against another
 # LocoVal than the one named stops with a message (delete it to retrain; alpha = 0 never reads it).
+# The experiments' own LocoVals (out/locoval_jagged, _hard<r>, _ensemble) are trained only when
+# missing: their bytes record the checkout's path, so a retrain elsewhere has another sha256 even
+# with the same weights, and would stop the EmLoco runs trained against them from resuming.
 # ETH/UCY is read from $ETH_UCY (default ../shared/data/eth_ucy). Needs the committed LocoVal
 # checkpoints (checkpoints/locoval_*.pt) and, for demo, out/demo_poses_filtered.npz (run_all.sh).
 set -euo pipefail
@@ -80,7 +83,8 @@ motion_tables() {
 
 demo_exploit() {
     [ -f "out/tables/demo_k20/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
-    $PY train_locoval.py --config configs/train_locoval_jagged.yaml           # + 20 % jagged paths
+    [ -f out/locoval_jagged/locoval_traj_vel_pose.pt ] ||
+        $PY train_locoval.py --config configs/train_locoval_jagged.yaml       # + 20 % jagged paths
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
         --locoval out/locoval_jagged/locoval_traj_vel_pose.pt --sweep-dir out/exp_jagged_k20 --resume true
     # hard-negative loop: each round labels the last EmLoco predictor's own train-split heads
@@ -92,8 +96,9 @@ demo_exploit() {
         $PY evaluate.py cases --source predictions --data "out/exp_hard/pred_train_r$r.npz" --n 3000 --seed $((4 + r)) \
             --out "out/exp_hard/hard_r$r.npz"
         cases+=("out/exp_hard/hard_r$r.npz")
-        $PY train_locoval.py --config configs/train_locoval_hard.yaml --hard-cases "[$(IFS=,; echo "${cases[*]}")]" \
-            --out-dir "out/locoval_hard$r"
+        [ -f "out/locoval_hard$r/locoval_traj_vel_pose.pt" ] ||
+            $PY train_locoval.py --config configs/train_locoval_hard.yaml --hard-cases "[$(IFS=,; echo "${cases[*]}")]" \
+                --out-dir "out/locoval_hard$r"
         $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
             --locoval "out/locoval_hard$r/locoval_traj_vel_pose.pt" --sweep-dir "out/exp_hard${r}_k20" --resume true
         prev="out/exp_hard${r}_k20"
@@ -176,7 +181,7 @@ eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (aft
     for scene in $SCENES; do
         [ -f "out/tables/eth_ucy_emloco_$scene/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh eth_ucy_emloco first"; exit 1; }
     done
-    $PY train_locoval.py --config configs/train_locoval_ensemble.yaml
+    [ -f out/locoval_ensemble/locoval_traj_vel.pt ] || $PY train_locoval.py --config configs/train_locoval_ensemble.yaml
     for scene in $SCENES; do
         local ref="out/tables/eth_ucy_emloco_$scene" dir="out/tables/eth_ucy_ensemble_$scene"
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
