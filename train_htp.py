@@ -153,6 +153,12 @@ def split_metrics(model, w, cfg, locoval=None):
 
 
 # ---------------------------------------------------------------- one training run
+def selection_metric(cfg):
+    """The validation metric the best epoch is chosen on: minADE for heads trained with the
+    minimum-over-heads loss, else ADE."""
+    return "minADE" if cfg.heads > 1 and cfg.loss == "min" else "ADE"
+
+
 def train(cfg):
     rank, world = distributed()
     seed_everything(cfg.seed)
@@ -216,7 +222,7 @@ def train(cfg):
             sums += [loss.item(), l_t.item(), l_e.item()]
         model.eval()
         val = split_metrics(model, w["val"], model_cfg, locoval)[0]
-        key = val["minADE"] if cfg.heads > 1 and cfg.loss == "min" else val["ADE"]
+        key = val[selection_metric(cfg)]
         if key < best:
             best, best_state = key, {k: v.detach().cpu().clone() for k, v in model.state_dict().items()}
         rows.append([epoch + 1, *[round(float(x), 5) for x in sums / len(batches)],
@@ -269,7 +275,7 @@ def sweep(cfg):
 def sweep_table(cfg, runs):
     """Markdown: per alpha, mean +- std over seeds of the test metrics (and with the filter), and
     the validation metric the checkpoints were chosen on (choose alpha on it, not on test)."""
-    val_key = "minADE" if cfg.heads > 1 and cfg.loss == "min" else "ADE"
+    val_key = selection_metric(cfg)
     keys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + (["score"] if cfg.locoval else [])
     fkeys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + ["rejected_ADE", "rejected_FDE"]
     ms = lambda v: "—" if np.isnan(v).all() else f"{np.nanmean(v):.3f} ± {np.nanstd(v):.3f}"
