@@ -89,9 +89,9 @@ def main():
     print(f"| raw stepSimulation + PD re-issue, control steps/s | {raw:.0f} | 1.00 |")
     for name, rate in (("HumanoidEnv.step (training: + reward), control steps/s", full),
                        ("HumanoidEnv.step(training=False) (evaluation rollouts), control steps/s", evaluation)):
-        print(f"| {name} | {rate:.0f} | {rate / raw:.2f} |")
+        print(f"| {name} | {rate:.0f} | {rate / raw:.3f} |")
     print(f"| PPO samples/s, 1 worker | {p1:.0f} | 1.00 |")
-    print(f"| PPO samples/s, 2 workers | {p2:.0f} | {p2 / p1:.2f} |")
+    print(f"| PPO samples/s, 2 workers | {p2:.0f} | {p2 / p1:.3f} |")
 
 
 if __name__ == "__main__":

@@ -53,6 +53,29 @@ _COLS = np.cumsum([0] + DOFS[:-1]).tolist()             # first action column of
 _SPHERICAL_GAINS = [(k, KP[k], KD[k], MAX_FORCE[k], float(STYLE_W[k])) for k in SPHERICAL]
 _REVOLUTE_GAINS = [(k, KP[k], KD[k], MAX_FORCE[k], float(STYLE_W[k])) for k in REVOLUTE]
 _ALL_LINKS = list(range(15))
+# The observation is one matrix product (_observation_parts): rows (x y z | qx qy qz qw | v | omega)
+# of the 15 links and (x 0 z | 0 ...) of the 13 targets, relative to the root in the simulation
+# frame, times a (13, 15) block matrix of the heading h. Its first 13 columns turn a link's row into
+# the heading frame: vectors by (rotation by -h about y)^T, the quaternion by qyaw(-h) * q written
+# as (w, x, y, z); its last 2 turn a target into the heading frame on the world's axes (x, -z).
+# _M_AT: the flattened positions of its entries that are not 0, in the order _observation_parts
+# gives them: c, s, -s, c (vectors), ch, sh, sh, ch, -sh, ch, ch, -sh (quaternion), 1 (y up), and
+# c, -s, -s, -c (targets)
+_M_COLS = 15
+_ROT = [(0, 0), (0, 2), (2, 0), (2, 2)]
+_QUAT = [(0, 1), (0, 3), (1, 0), (1, 2), (2, 1), (2, 3), (3, 0), (3, 2)]
+_M_AT = ([_M_COLS * i + j for i, j in _ROT] + [_M_COLS * (3 + i) + 3 + j for i, j in _QUAT]
+         + [_M_COLS * (7 + i) + 7 + j for i, j in _ROT] + [_M_COLS * (10 + i) + 10 + j for i, j in _ROT]
+         + [_M_COLS * k + k for k in (1, 8, 11)] + [13, 14, 2 * _M_COLS + 13, 2 * _M_COLS + 14])
+# where _observation_parts writes its numbers into the product's operands, flattened one after the
+# other: (28, 13) rows (15 links, all 13 numbers; 13 targets, x and z) then the (13, 15) matrix
+_PRODUCT_AT = np.r_[0:15 * 13, [15 * 13 + 13 * i + j for i in range(13) for j in (0, 2)],
+                    28 * 13 + np.array(_M_AT)]
+# the observation's numbers in the product's (28, 15) flattened output: per link (position,
+# rotation), per link (velocity, angular velocity), per target its 2 numbers
+_OBS_AT = np.r_[[_M_COLS * i + j for i in range(15) for j in range(7)],
+                [_M_COLS * i + j for i in range(15) for j in range(7, 13)],
+                [_M_COLS * (15 + i) + j for i in range(13) for j in (13, 14)]]
 FEET = {PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")}
 SIM_HZ, CONTROL_HZ = 240, 30
 SUBSTEPS = SIM_HZ // CONTROL_HZ
@@ -299,6 +322,7 @@ class HumanoidEnv:
         self.ref_quat = np.array([[r.joint_rot[k] for k in SPHERICAL] for r in ref]).tolist()    # (240, 8, 4)
         self.ref_angle = np.array([[r.joint_rot[k][0] for k in REVOLUTE] for r in ref]).tolist()  # (240, 4)
         self.trajectory = None
+        self._product = np.zeros(28 * 13 + 13 * _M_COLS)        # _observation_parts' operands
 
     def close(self):
         self.pb.disconnect(self.cid)
@@ -315,9 +339,10 @@ class HumanoidEnv:
         self.trajectory = np.asarray(trajectory, float)
         self._times = np.arange(len(self.trajectory)) / fps
         # the targets at every control step until the last task point is past the path's end
-        # (later ones hold the end): task_obs reads them instead of interpolating each step
+        # (later ones hold the end): _observation_parts reads them instead of interpolating each step
         steps = int(self._times[-1] * CONTROL_HZ) + _TASK_STEPS[-1] + 2
         self._step_targets = self.target(np.arange(steps) / CONTROL_HZ)         # (steps, 2)
+        self._step_targets_xz = [(x, -y) for x, y in self._step_targets.tolist()]  # simulation frame
         self.n = 0                                  # control steps since the reset
         self.phase0 = state.phase
         return self.observe()[0]
@@ -346,54 +371,60 @@ class HumanoidEnv:
     def phase(self):
         return (self.phase0 + self.t / self.cycle) % 1.0
 
-    def deepmimic_state(self, pos=None, orn=None, h=None):
+    def _observation_parts(self, pos, h, links):
+        """(phase, root height) and, in the heading frame, per link position relative to the root and
+        rotation (w x y z) (15 x 7), per link linear and angular velocity (15 x 6), the targets 0,
+        0.4, ..., 4.8 s ahead relative to the root (13 x 2), flattened in this order (221,). One
+        matrix product (see _M_AT) and few numpy calls: each costs ~4-15 us right after the
+        simulation steps (cold caches), and this is the step's hot path."""
+        c, s = math.cos(h), math.sin(h)
+        ch, sh = math.cos(h / 2), math.sin(h / 2)
+        px, py, pz = pos
+        values = []
+        for l in links:
+            (x, y, z), q = l[0], l[1]
+            if sh * q[1] + ch * q[3] < 0:                 # w = sh qy + ch qw >= 0 in the heading frame
+                q = (-q[0], -q[1], -q[2], -q[3])
+            values += (x - px, y - py, z - pz) + q + l[6] + l[7]
+        # the targets (x, z): past the path's end every target is its last point, so start no later
+        # than the last slice
+        n = min(self.n, len(self._step_targets_xz) - _TASK_STEPS[-1] - 1)
+        for x, z in self._step_targets_xz[n:n + _TASK_STEPS[-1] + 1:_TASK_STEPS[1]]:
+            values += (x - px, z - pz)
+        values += (c, s, -s, c, ch, sh, sh, ch, -sh, ch, ch, -sh, c, s, -s, c, c, s, -s, c, 1.0, 1.0, 1.0,
+                   c, -s, -s, -c)
+        self._product[_PRODUCT_AT] = values     # rows and matrix in one write, their zeros stay
+        out = np.dot(self._product[:28 * 13].reshape(28, 13), self._product[28 * 13:].reshape(13, _M_COLS))
+        return (self.phase(), py), out.take(_OBS_AT)
+
+    def _links(self):
+        return self.pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
+                                     computeForwardKinematics=1, physicsClientId=self.cid)
+
+    def deepmimic_state(self):
         """DeepMimic's 197-number state of the simulated humanoid: phase, root height, then per link
         position relative to the root and rotation (w x y z) in the heading frame, then per link
         linear and angular velocity in the heading frame."""
-        if pos is None:
-            pos, orn = self.root()
-        h = heading_yup(orn) if h is None else h
-        c, s = math.cos(h), math.sin(h)
-        ch, sh = math.cos(h / 2), math.sin(h / 2)
-        # one (13, 13) block matrix turns a link's row (x y z | qx qy qz qw | v | omega) into the
-        # heading frame: vectors by (rotation by -h about y)^T, the quaternion by qyaw(-h) * q
-        # written as (w, x, y, z)
-        rot_t = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-        m = np.zeros((13, 13))
-        m[0:3, 0:3] = m[7:10, 7:10] = m[10:13, 10:13] = rot_t
-        m[3:7, 3:7] = [[0.0, ch, 0.0, sh], [sh, 0.0, ch, 0.0], [0.0, -sh, 0.0, ch], [ch, 0.0, -sh, 0.0]]
-        links = self.pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
-                                      computeForwardKinematics=1, physicsClientId=self.cid)
-        ls = np.array([l[0] + l[1] + l[6] + l[7] for l in links])       # (15, 13)
-        ls[:, :3] -= pos
-        ls = ls @ m
-        ls[ls[:, 3] < 0, 3:7] *= -1                                       # w >= 0
-        return np.concatenate([(self.phase(), pos[1]), ls[:, :7].ravel(), ls[:, 7:].ravel()])
+        pos, orn = self.pb.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
+        parts = self._observation_parts(pos, heading_yup(orn), self._links())
+        return np.concatenate(parts, axis=None)[:STATE_SIZE]
 
-    def task_obs(self, pos=None, orn=None, yaw=None):
-        """Targets 0, 0.4, ..., 4.8 s ahead relative to the root in the heading frame (26,)."""
+    def observe(self, pos=None, orn=None, links=None):
+        """The observation (223,) float32 = DeepMimic's state + the task (26,), and the root's
+        distance to the target now [m]. Reads the simulation unless given its root and links."""
         if pos is None:
-            pos, orn = self.root()
-        yaw = heading_yup(orn) if yaw is None else yaw
-        # past the path's end every target is its last point: start no later than the last slice
-        n = min(self.n, len(self._step_targets) - _TASK_STEPS[-1] - 1)
-        rel = self._step_targets[n:n + _TASK_STEPS[-1] + 1:_TASK_STEPS[1]] - (pos[0], -pos[2])
-        c, s = math.cos(yaw), math.sin(yaw)
-        return (rel @ np.array([[c, -s], [s, c]])).ravel()
-
-    def observe(self, pos=None, orn=None):
-        """The observation (223,) float32 and the root's distance to the target now [m]."""
-        if pos is None:
-            pos, orn = self.root()
-        h = heading_yup(orn)
-        task = self.task_obs(pos, orn, h)          # its first point is the target now
-        obs = np.concatenate([self.deepmimic_state(pos, orn, h), task]).astype(np.float32)
-        return obs, math.hypot(task[0], task[1])
+            pos, orn = self.pb.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
+            links = self._links()
+        head, rest = self._observation_parts(pos, heading_yup(orn), links)
+        # the task's first point is the target now
+        return np.concatenate((head, rest), dtype=np.float32), math.hypot(rest[-26], rest[-25])
 
     # ------------------------------------------------------------ step
-    def fallen(self):
-        pts = self.pb.getContactPoints(self.body, self.plane, physicsClientId=self.cid)
-        return any(p[3] not in FEET for p in pts)
+    def fallen(self, contacts=None):
+        """Whether a body part other than the feet touches the ground (given or read contacts)."""
+        if contacts is None:
+            contacts = self.pb.getContactPoints(self.body, self.plane, physicsClientId=self.cid)
+        return any(p[3] not in FEET for p in contacts)
 
     def step(self, action, training=True):
         """action (36,): DeepMimic's PD targets (axis-angle as angle + axis per spherical joint,
@@ -408,38 +439,48 @@ class HumanoidEnv:
                                                  velocityGains=KD, **kw)
             pb.stepSimulation(**kw)
         self.n += 1
-        obs, d = self.observe()
-        fell = self.fallen()
-        reward, power = self._reward(d, targets) if training else (math.nan, math.nan)
+        # all reads of the simulation first, then the arithmetic on them: ~5 us faster per step than
+        # interleaved (each part finds its code in the caches)
+        pos, orn = pb.getBasePositionAndOrientation(self.body, **kw)
+        links = self._links()
+        contacts = pb.getContactPoints(self.body, self.plane, **kw)
+        joints = pb.getJointStatesMultiDof(self.body, JOINT_IDS, **kw) if training else None
+        obs, d = self.observe(pos, orn, links)
+        fell = self.fallen(contacts)
+        reward, power = self._reward(d, targets, joints) if training else (math.nan, math.nan)
         done = fell or (training and d > self.reward_cfg.max_dist)
         return obs, reward, done, {"dist": d, "fell": fell, "power": power}
 
-    def _reward(self, d, targets):
-        """PACER's reward, d = distance to the target, targets = this step's PD targets. Plain floats
-        over the 12 joints: three times as fast as numpy on arrays this small (the step's hot path)."""
+    def _reward(self, d, targets, states):
+        """PACER's reward, d = distance to the target, targets = this step's PD targets, states = the
+        joint states (getJointStatesMultiDof of JOINT_IDS). Plain floats over the 12 joints: three
+        times as fast as numpy on arrays this small (the step's hot path)."""
         cfg = self.reward_cfg
-        states = self.pb.getJointStatesMultiDof(self.body, JOINT_IDS, physicsClientId=self.cid)
         i = int(self.phase() * 240) % 240
         ref_quat, ref_angle = self.ref_quat[i], self.ref_angle[i]
         err = power = 0.0
-        for j, (k, kp, kd, limit, weight) in enumerate(_SPHERICAL_GAINS):
-            (x, y, z, w), omega = states[k][0], states[k][1]
-            rx, ry, rz, rw = ref_quat[j]
+        for (k, kp, kd, limit, weight), (rx, ry, rz, rw) in zip(_SPHERICAL_GAINS, ref_quat):
+            (x, y, z, w), (wx, wy, wz), _, _ = states[k]
             dot = min(abs(x * rx + y * ry + z * rz + w * rw), 1.0)     # angle of q^-1 r = 2 acos |q . r|
-            err += weight * (2 * math.acos(dot)) ** 2
+            angle = 2 * math.acos(dot)
+            err += weight * (angle * angle)
             tx, ty, tz, tw = targets[k]
             ex, ey, ez = w * tx - x * tw - y * tz + z * ty, w * ty - y * tw - z * tx + x * tz, \
                 w * tz - z * tw - x * ty + y * tx                      # q^-1 t = (e, ew)
             ew = w * tw + x * tx + y * ty + z * tz
             sin = math.sqrt(ex * ex + ey * ey + ez * ez)
             # PD torque on the axis * angle of q^-1 t, the short way round
-            f = math.copysign(2 * math.atan2(sin, abs(ew)) / max(sin, 1e-12), ew)
-            for e, om in zip((ex, ey, ez), omega):
-                power += abs(max(min(kp * e * f - kd * om, limit), -limit) * om)
-        for j, (k, kp, kd, limit, weight) in enumerate(_REVOLUTE_GAINS):
-            (a,), (om,) = states[k][0], states[k][1]
-            err += weight * (a - ref_angle[j]) ** 2
-            power += abs(max(min(kp * (targets[k][0] - a) - kd * om, limit), -limit) * om)
+            f = math.copysign(2 * math.atan2(sin, abs(ew)) / (sin if sin > 1e-12 else 1e-12), ew)
+            ux, uy, uz = kp * ex * f - kd * wx, kp * ey * f - kd * wy, kp * ez * f - kd * wz
+            # |clip(torque, -limit, limit) . omega| per axis
+            power += abs((limit if ux > limit else -limit if ux < -limit else ux) * wx)
+            power += abs((limit if uy > limit else -limit if uy < -limit else uy) * wy)
+            power += abs((limit if uz > limit else -limit if uz < -limit else uz) * wz)
+        for (k, kp, kd, limit, weight), ref in zip(_REVOLUTE_GAINS, ref_angle):
+            (a,), (om,), _, _ = states[k]
+            err += weight * ((a - ref) * (a - ref))
+            u = kp * (targets[k][0] - a) - kd * om
+            power += abs((limit if u > limit else -limit if u < -limit else u) * om)
         r = cfg.w_traj * math.exp(-2 * d * d) + cfg.w_style * math.exp(-2 * err) - cfg.w_power * power
         if cfg.w_vel:
             # the path's velocity now (central difference over 0.2 s = 6 control steps) vs the root's

@@ -9,7 +9,7 @@ import torch
 import evaluate
 import train_locomotion
 from common.humanoid import (STATE_SIZE, TASK_SIZE, HumanoidEnv, InitialStates, MotionLibrary,
-                             place)
+                             heading_yup, place, qmul, qrot, qyaw_yup)
 from common.io import DataError, atomic_save_npz
 from common.policy import LocomotionPolicy, load_policy
 
@@ -88,6 +88,36 @@ def test_observation_is_invariant_to_world_yaw_and_position(env, lib):
         st = place(base, xy, yaw)
         obs.append(env.reset(st, tr))
     assert np.allclose(obs[0], obs[1], atol=1e-4)
+
+
+def test_observation_matches_its_definition(env, lib, pretrained):
+    """The one-matrix-product observation against its definition, link by link with the quaternion
+    helpers, while walking and past the path's end (targets hold its last point)."""
+    traj = np.cumsum(np.full((13, 2), [0.35, -0.1]), 0) + [2.0, 1.0]
+    obs = env.reset(place(lib.state("humanoid3d_walk.txt", 0.7), traj[0], -2.0), traj)
+    for n in range(25):
+        if n in (0, 24):
+            if n == 24:
+                env.n = 200                                   # 6.7 s: past the path's end (4.8 s)
+                obs = env.observe()[0]
+            pos, orn = env.root()
+            h = heading_yup(orn)
+            turn = qyaw_yup(-h)
+            links = env.pb.getLinkStates(env.body, list(range(15)), computeLinkVelocity=1,
+                                         physicsClientId=env.cid)
+            rel = qrot(turn, np.array([l[0] for l in links]) - pos)
+            q = qmul(np.broadcast_to(turn, (15, 4)), np.array([l[1] for l in links]))[:, [3, 0, 1, 2]]
+            q *= np.where(q[:, :1] < 0, -1, 1)                # w >= 0
+            vel = np.concatenate([qrot(turn, np.array([l[6] for l in links])),
+                                  qrot(turn, np.array([l[7] for l in links]))], 1)
+            c, s = np.cos(h), np.sin(h)
+            targets = env.target(env.t + np.arange(13) * 0.4) - [pos[0], -pos[2]]
+            expected = np.concatenate([[env.phase(), pos[1]], np.concatenate([rel, q], 1).ravel(),
+                                       vel.ravel(), (targets @ np.array([[c, -s], [s, c]])).ravel()])
+            assert np.allclose(obs, expected, atol=1e-5)
+        with torch.no_grad():
+            a = pretrained.act(torch.from_numpy(obs)[None], deterministic=True)[0][0]
+        obs = env.step(a.numpy().astype(np.float64))[0]
 
 
 def test_fall_detection(env, lib):
