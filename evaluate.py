@@ -130,6 +130,11 @@ def build_cases(cfg):
 
 
 # ---------------------------------------------------------------- locomotion rollouts
+# h0 of a case without a pose: the walk clip at this phase of its cycle, the start the committed
+# humanoid stays up best from (chosen on validation paths: checkpoints/README.md)
+START_PHASE = 0.6875
+
+
 @dataclasses.dataclass
 class LocomotionConfig:
     checkpoint: str = "checkpoints/locomotion.pt"
@@ -138,6 +143,7 @@ class LocomotionConfig:
     workers: int = 0                 # 0 = one per core
     film: int = 0                    # render this case to <out>.film.png (-1 = none)
     seed: int = 0
+    start_phase: float = START_PHASE  # null: a random phase per case, drawn from (seed, case)
 
 
 def rollout(env, policy, state, traj, record=None):
@@ -172,20 +178,21 @@ def _init_worker(checkpoint):
     _worker["env"] = HumanoidEnv(library=_worker["states"].lib)
 
 
-def case_state(states, traj, vel, pose, i, seed):
-    """h0 of case i (its random walk-clip phase drawn from (seed, i))."""
+def case_state(states, traj, vel, pose, i, seed, start_phase):
+    """h0 of case i (without a pose and with start_phase None: a random walk-clip phase drawn from
+    (seed, i))."""
     return states.for_case(traj[i], None if vel is None else vel[i], None if pose is None else pose[i],
-                           np.random.default_rng([seed, int(i)]))
+                           np.random.default_rng([seed, int(i)]), phase=start_phase)
 
 
 def _run_chunk(args):
-    idx, traj, vel, pose, seed = args
+    idx, traj, vel, pose, seed, start_phase = args
     return [(int(i), rollout(_worker["env"], _worker["policy"],
-                             case_state(_worker["states"], traj, vel, pose, i, seed), traj[i]))
+                             case_state(_worker["states"], traj, vel, pose, i, seed, start_phase), traj[i]))
             for i in idx]
 
 
-def rollout_cases(checkpoint, traj, vel=None, pose=None, workers=0, seed=0):
+def rollout_cases(checkpoint, traj, vel=None, pose=None, workers=0, seed=0, start_phase=START_PHASE):
     """Roll the frozen policy out on every case (arrays of a case file) in worker processes."""
     from common.policy import load_policy
     load_policy(checkpoint)                           # fail early, with a clear message
@@ -194,7 +201,7 @@ def rollout_cases(checkpoint, traj, vel=None, pose=None, workers=0, seed=0):
     results = [None] * n
     with mp.get_context("fork").Pool(min(workers or os.cpu_count(), len(chunks)), _init_worker,
                                      (checkpoint,)) as pool:
-        jobs = [(c, traj, vel, pose, seed) for c in chunks]
+        jobs = [(c, traj, vel, pose, seed, start_phase) for c in chunks]
         for chunk in tqdm(pool.imap_unordered(_run_chunk, jobs), total=len(jobs), desc="rollouts"):
             for i, r in chunk:
                 results[i] = r
@@ -206,7 +213,7 @@ def rollout_cases(checkpoint, traj, vel=None, pose=None, workers=0, seed=0):
 def evaluate_locomotion(cfg):
     cases = check_cases(read_npz(cfg.cases), cfg.cases)
     return rollout_cases(cfg.checkpoint, cases["trajectory"], cases.get("velocity"), cases.get("pose"),
-                         cfg.workers, cfg.seed)
+                         cfg.workers, cfg.seed, cfg.start_phase)
 
 
 def film(cfg, path, frames=6):
@@ -221,7 +228,7 @@ def film(cfg, path, frames=6):
     states = InitialStates()
     env = HumanoidEnv(library=states.lib)
     traj = cases["trajectory"]
-    state = case_state(states, traj, cases.get("velocity"), cases.get("pose"), i, cfg.seed)
+    state = case_state(states, traj, cases.get("velocity"), cases.get("pose"), i, cfg.seed, cfg.start_phase)
     shots, path_xy = [], []
     at = set(np.linspace(0, round(HORIZON * CONTROL_HZ) - 1, frames).astype(int))
 

@@ -2,8 +2,9 @@
 
 Reads   the locomotion policy (checkpoints/locomotion.pt); optionally real train-split paths
         (`real_paths`: tracks/poses .npz or an ETH/UCY folder) and converted poses (`poses`).
-Writes  <cache>                 labelled pairs (tau_f, v_root0, j0, plausibility, source, fell,
-                                mean_error), recording the policy checkpoint that labelled them
+Writes  <cache>                 labelled pairs (tau_f, v_root0, j0, source, and per start the
+                                plausibility, fell, mean_error...), recording the policy
+                                checkpoint that labelled them
         <out_dir>/locoval_<variant>.pt   one checkpoint per variant (best validation loss)
         <out_dir>/locoval_<variant>.pt.csv  per-epoch log;  <out_dir>/locoval_report.json
         <out_dir>/locoval_calibration.png, locoval_speed_turn.png
@@ -13,8 +14,12 @@ dataset pose, turned to a random heading; v_root0 is the clip's root velocity sc
 or a random velocity (0-3 m/s, within 45 deg of the facing); tau_f is generated (common/
 trajectories.py) either from v_root0 (speed and direction) or with no alignment to it at all (as
 the seed), or is a real train-split future. Test-split paths are never used. Each pair is labelled
-by a rollout of the frozen policy (evaluate.py locomotion): the measured plausibility
-    p = (1/S) sum_s exp(-2 d_s^2), d_s := inf after a fall.
+by rollouts of the frozen policy (evaluate.py locomotion): the measured plausibility
+    p = (1/S) sum_s exp(-2 d_s^2), d_s := inf after a fall,
+twice: started from j0 (the labels of the pose variant) and from the start evaluate.py gives a
+case without a pose, the walk clip at its start phase with v_root0 (`nopose_` labels, those of
+the variants that do not see j0: they predict what `evaluate.py locomotion` measures on data
+without poses).
 The LocoVal (common/locoval.py) is trained on canonicalised inputs with the binary cross-entropy
 to the soft label p, AdamW lr 1e-3 with cosine annealing (seed A.2); a validation split is drawn
 within each source and the best epoch is kept. `ensemble: N` trains N networks per variant
@@ -134,13 +139,34 @@ def same_policy(a, b):
     return weights(a) != "" and weights(a) == weights(b)
 
 
+def label_prefix(variant):
+    """The labels a variant learns: the rollouts from j0 for the pose variant, else the rollouts
+    from the pose-less start (the variant cannot see j0)."""
+    return "" if variant == "traj_vel_pose" else "nopose_"
+
+
+def rollout_labels(cfg, traj, vel, pose, seed):
+    """Both label sets of pairs: rollouts started from j0 and from the pose-less start."""
+    out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed)
+    free = evaluate.rollout_cases(cfg.policy, traj, vel, None, cfg.workers, seed)
+    return {**out, **{f"nopose_{k}": v for k, v in free.items()}}
+
+
 def build_cache(cfg):
-    """Sample and label the training and held-out pairs, or reuse the cache if it matches."""
+    """Sample and label the training and held-out pairs, or reuse the cache if it matches (a cache
+    of an older version without the `nopose_` labels gets only those added)."""
     pid = policy_id(cfg.policy)
     if os.path.exists(cfg.cache):
         data = read_npz(cfg.cache)
         if same_policy(data.get("policy"), pid) and len(data["train_traj"]) == cfg.n_pairs \
                 and len(data["test_traj"]) == cfg.n_test:
+            if "train_nopose_plausibility" not in data:
+                print(f"train_locoval: adding the pose-less starts' labels to {cfg.cache}")
+                for name, seed in (("train", cfg.seed), ("test", cfg.seed + 1_000_000)):
+                    free = evaluate.rollout_cases(cfg.policy, data[f"{name}_traj"], data[f"{name}_vel"], None,
+                                                  cfg.workers, seed)
+                    data.update({f"{name}_nopose_{k}": v for k, v in free.items()})
+                atomic_save_npz(cfg.cache, **data)
             print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
             return data
         print(f"train_locoval: {cfg.cache} was made with another policy or size: relabelling")
@@ -156,9 +182,8 @@ def build_cache(cfg):
     for name, n, seed in (("train", cfg.n_pairs, cfg.seed), ("test", cfg.n_test, cfg.seed + 1_000_000)):
         rng = np.random.default_rng(seed)
         traj, vel, pose, source = sample_pairs(n, rng, cfg, states, real, poses)
-        out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed)   # the labels
-        data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose,
-                     f"{name}_source": source, **{f"{name}_{k}": v for k, v in out.items()}})
+        data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose, f"{name}_source": source,
+                     **{f"{name}_{k}": v for k, v in rollout_labels(cfg, traj, vel, pose, seed).items()}})
     atomic_save_npz(cfg.cache, **data)
     return data
 
@@ -173,9 +198,9 @@ def label_hard_cases(cfg, path, policy):
     digest = hashlib.sha256(b"".join(np.ascontiguousarray(a, np.float64).tobytes() for a in (traj, vel, pose)))
     cache = f"{os.path.splitext(cfg.cache)[0]}_hard_{digest.hexdigest()[:16]}.npz"
     hard = read_npz(cache) if os.path.exists(cache) else {}
-    if not same_policy(hard.get("policy"), policy):
-        out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, cfg.seed + 2_000_000)
-        hard = {"policy": np.asarray(policy), "traj": traj, "vel": vel, "pose": pose, **out}
+    if not same_policy(hard.get("policy"), policy) or "nopose_plausibility" not in hard:
+        hard = {"policy": np.asarray(policy), "traj": traj, "vel": vel, "pose": pose,
+                **rollout_labels(cfg, traj, vel, pose, cfg.seed + 2_000_000)}
         atomic_save_npz(cache, **hard)
     print(f"train_locoval: {len(traj)} hard cases of {path} ({cache}), success rate {hard['success'].mean():.3f}")
     return hard
@@ -252,15 +277,17 @@ def eth_edit_test(cfg, model):
 
 
 # ---------------------------------------------------------------- training
-def tensors(data, split, idx=None):
-    t = {k: torch.as_tensor(data[f"{split}_{k}"], dtype=torch.float32) for k in ("traj", "vel", "pose", "plausibility")}
+def tensors(data, split, variant, idx=None):
+    """A split's inputs and the variant's label (as "plausibility")."""
+    t = {k: torch.as_tensor(data[f"{split}_{k}"], dtype=torch.float32) for k in ("traj", "vel", "pose")}
+    t["plausibility"] = torch.as_tensor(data[f"{split}_{label_prefix(variant)}plausibility"], dtype=torch.float32)
     return t if idx is None else {k: v[idx] for k, v in t.items()}
 
 
 def train_variant(cfg, variant, data, train_idx, val_idx):
     torch.manual_seed(cfg.seed)
     model = LocoVal(variant, cfg.hidden)
-    tr, va = tensors(data, "train", train_idx), tensors(data, "train", val_idx)
+    tr, va = tensors(data, "train", variant, train_idx), tensors(data, "train", variant, val_idx)
     with torch.no_grad():
         f = model.features(tr["traj"], tr["vel"], tr["pose"])
         model.mean.copy_(f.mean(0)); model.std.copy_(f.std(0).clamp_min(1e-3))
@@ -286,7 +313,7 @@ def train_variant(cfg, variant, data, train_idx, val_idx):
 
 
 def predict(model, data, split):
-    t = tensors(data, split)
+    t = tensors(data, split, model.variant)
     with torch.no_grad():
         return model(t["traj"], t["vel"], t["pose"]).numpy()
 
@@ -296,18 +323,18 @@ def figures(cfg, models, data, states):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    y = data["test_plausibility"]
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
     bins = np.linspace(0, 1, 11)
     for variant, model in models.items():
-        p = predict(model, data, "test")
+        p, y = predict(model, data, "test"), data[f"test_{label_prefix(variant)}plausibility"]
         k = np.clip(np.digitize(p, bins) - 1, 0, 9)
         xs = [p[k == b].mean() for b in range(10) if (k == b).any()]
         ys = [y[k == b].mean() for b in range(10) if (k == b).any()]
         ax.plot(xs, ys, "o-", label=variant)
     ax.plot([0, 1], [0, 1], "k--", lw=0.8)
     ax.set_xlabel("predicted plausibility (bin mean)"); ax.set_ylabel("measured plausibility")
-    ax.set_title(f"LocoVal calibration, {len(y)} held-out rollouts", fontsize=9); ax.legend(fontsize=8)
+    ax.set_title(f"LocoVal calibration, {len(y)} held-out pairs (each variant's labels)", fontsize=9)
+    ax.legend(fontsize=8)
     fig.tight_layout(); fig.savefig(os.path.join(cfg.out_dir, "locoval_calibration.png"), dpi=110); plt.close(fig)
 
     # a straight walker: walk-clip pose and velocity along +x; paths of given speed / turn rate
@@ -357,10 +384,11 @@ def main(argv=None):
     train_idx, val_idx = np.flatnonzero(~val_mask), np.flatnonzero(val_mask)
     os.makedirs(cfg.out_dir, exist_ok=True)
     report = {"policy": str(data["policy"]), "pairs": int(len(source)), "test_pairs": int(len(data["test_traj"])),
-              "label_success_rate": float(data["train_success"].mean()), "variants": {}}
+              "label_success_rate": float(data["train_success"].mean()),
+              "nopose_label_success_rate": float(data["train_nopose_success"].mean()), "variants": {}}
     models = {}
-    y, success = data["test_plausibility"], data["test_success"]
     for variant in cfg.variants:
+        y, success = (data[f"test_{label_prefix(variant)}{k}"] for k in ("plausibility", "success"))
         if cfg.ensemble == 1:
             model, best, rows = train_variant(cfg, variant, data, train_idx, val_idx)
             weights, header = {"model": model.state_dict()}, "epoch,train_bce,val_bce"
@@ -371,7 +399,7 @@ def main(argv=None):
                                                        data, train_idx, val_idx)
                 members.append(member); rows += [f"{i},{r}" for r in member_rows]
             model = LocoValEnsemble(members).eval()
-            va = tensors(data, "train", val_idx)
+            va = tensors(data, "train", variant, val_idx)
             with torch.no_grad():
                 best = torch.nn.functional.binary_cross_entropy(
                     model(va["traj"], va["vel"], va["pose"]), va["plausibility"]).item()
@@ -400,9 +428,11 @@ def main(argv=None):
 
 
 def report_markdown(report):
-    n_test, succ = report["test_pairs"], report["label_success_rate"]
-    lines = [f"{report['pairs']:,} labelled pairs (success rate {100 * succ:.2f} %) by `{os.path.relpath(report['policy'].split()[0])}` "
-             f"({' '.join(report['policy'].split()[1:])}); {n_test:,} held-out pairs of another seed.", "",
+    n_test, succ, free = report["test_pairs"], report["label_success_rate"], report["nopose_label_success_rate"]
+    lines = [f"{report['pairs']:,} labelled pairs by `{os.path.relpath(report['policy'].split()[0])}` "
+             f"({' '.join(report['policy'].split()[1:])}); {n_test:,} held-out pairs of another seed. The pose "
+             f"variant learns the rollouts from j0 (success rate {100 * succ:.2f} %), the others the rollouts "
+             f"from the pose-less start (success rate {100 * free:.2f} %).", "",
              "| variant | held-out Spearman | held-out ROC AUC (success) | held-out MAE | best val BCE |",
              "| --- | --- | --- | --- | --- |"]
     for v, m in report["variants"].items():

@@ -21,6 +21,7 @@ workers: 0
 hidden:
 - 256
 - 256
+ensemble: 1
 lr: 0.001
 weight_decay: 0.0001
 epochs: 150

@@ -239,15 +239,16 @@ class InitialStates:
         self.poses = np.concatenate(poses)                              # (F, 24, 3) facing +x
         self.velocities = np.concatenate(vels)                          # (F, 2) in that frame
 
-    def for_case(self, traj, velocity, pose, rng, clip="humanoid3d_walk.txt"):
-        """h0 for a case: the clip frame nearest to `pose` (else a random frame of `clip`), at
-        traj[0], facing along `velocity` (else along the path), root velocity := `velocity`
-        (else the path's first step)."""
+    def for_case(self, traj, velocity, pose, rng, clip="humanoid3d_walk.txt", phase=None):
+        """h0 for a case: the clip frame nearest to `pose`, else `clip` at `phase` of its cycle
+        (None: a random phase from rng), at traj[0], facing along `velocity` (else along the path),
+        root velocity := `velocity` (else the path's first step)."""
         if pose is not None:
             d = np.linalg.norm(self.poses - heading_aligned(pose[None])[0], axis=-1).mean(-1)
             name, t = self.keys[int(np.argmin(d))]
         else:
-            name, t = clip, rng.uniform(0, self.lib.duration(clip))
+            cycle = self.lib.duration(clip)
+            name, t = clip, rng.uniform(0, cycle) if phase is None else phase * cycle
         step = traj[1] - traj[0]
         v = np.asarray(velocity, float) if velocity is not None else step * FPS
         direction = v if np.linalg.norm(v) > 0.1 else step

@@ -2,9 +2,9 @@ metrics:
 - out/tables/eth_ucy_emloco_hotel/alpha0_seed0.metrics_traj_vel.json
 - out/tables/eth_ucy_emloco_hotel/alpha0_seed1.metrics_traj_vel.json
 - out/tables/eth_ucy_emloco_hotel/alpha0_seed2.metrics_traj_vel.json
-- out/tables/eth_ucy_emloco_hotel/alpha0.3_seed0.metrics_traj_vel.json
-- out/tables/eth_ucy_emloco_hotel/alpha0.3_seed1.metrics_traj_vel.json
-- out/tables/eth_ucy_emloco_hotel/alpha0.3_seed2.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_hotel/alpha0.03_seed0.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_hotel/alpha0.03_seed1.metrics_traj_vel.json
+- out/tables/eth_ucy_emloco_hotel/alpha0.03_seed2.metrics_traj_vel.json
 - out/tables/eth_ucy_emloco_hotel/alpha1_seed0.metrics_traj_vel.json
 - out/tables/eth_ucy_emloco_hotel/alpha1_seed1.metrics_traj_vel.json
 - out/tables/eth_ucy_emloco_hotel/alpha1_seed2.metrics_traj_vel.json
@@ -12,9 +12,9 @@ names:
 - alpha = 0
 - alpha = 0
 - alpha = 0
-- alpha = 0.3 (chosen on validation)
-- alpha = 0.3 (chosen on validation)
-- alpha = 0.3 (chosen on validation)
+- alpha = 0.03 (chosen on validation)
+- alpha = 0.03 (chosen on validation)
+- alpha = 0.03 (chosen on validation)
 - alpha = 1
 - alpha = 1
 - alpha = 1

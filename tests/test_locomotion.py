@@ -120,6 +120,16 @@ def test_observation_matches_its_definition(env, lib, pretrained):
         obs = env.step(a.numpy().astype(np.float64))[0]
 
 
+def test_case_starts_without_a_pose_use_the_start_phase(lib):
+    states = InitialStates(lib)
+    traj = np.outer(np.arange(13) / 2.5, [1.0, 0.0])
+    fixed = [evaluate.case_state(states, traj[None], None, None, 0, seed, evaluate.START_PHASE).phase
+             for seed in (0, 1)]
+    assert fixed == [pytest.approx(evaluate.START_PHASE)] * 2
+    drawn = [evaluate.case_state(states, traj[None], None, None, 0, seed, None).phase for seed in (0, 0, 1)]
+    assert drawn[0] == drawn[1] != drawn[2]                    # seeded by (seed, case)
+
+
 def test_fall_detection(env, lib):
     st = place(lib.state("humanoid3d_walk.txt", 0.2), [0, 0], 0.0)
     env.reset(st, np.zeros((13, 2)))

@@ -118,9 +118,21 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
             "--real-paths", "demo/demo_tracks.npz"]
     report = train_locoval.main(args)
     assert set(report["variants"]) == set(VARIANTS)
-    cache = np.load(tmp_path / "pairs.npz")
+    cache = dict(np.load(tmp_path / "pairs.npz"))
     assert "sha256" in str(cache["policy"]) and cache["train_traj"].shape == (24, 13, 2)
     assert ((cache["train_plausibility"] >= 0) & (cache["train_plausibility"] <= 1)).all()
+    # the variants without j0 learn the rollouts from evaluate.py's pose-less start
+    free = evaluate.rollout_cases(str(policy), cache["test_traj"], cache["test_vel"], None, 1)
+    assert np.array_equal(cache["test_nopose_plausibility"], free["plausibility"])
+    assert not np.array_equal(cache["test_nopose_plausibility"], cache["test_plausibility"])
+    model = load_locoval(str(tmp_path / "locoval_traj.pt"), "traj")
+    p = model(torch.as_tensor(cache["test_traj"], dtype=torch.float32)).numpy()
+    assert report["variants"]["traj"]["test_mae"] == pytest.approx(np.abs(p - free["plausibility"]).mean(), abs=1e-6)
+    # a cache without those labels (an older version) gets only them added
+    atomic_save_npz(tmp_path / "pairs.npz", **{k: v for k, v in cache.items() if "nopose" not in k})
+    train_locoval.main(args + ["--variants", "[traj]"])
+    upgraded = np.load(tmp_path / "pairs.npz")
+    assert set(upgraded.files) == set(cache) and all(np.array_equal(upgraded[k], v) for k, v in cache.items())
     mtime = (tmp_path / "pairs.npz").stat().st_mtime
     train_locoval.main(args)                                        # reuses the labels
     assert (tmp_path / "pairs.npz").stat().st_mtime == mtime
