@@ -145,11 +145,16 @@ def label_prefix(variant):
     return "" if variant == "traj_vel_pose" else "nopose_"
 
 
+def nopose_labels(cfg, traj, vel, seed):
+    """Labels of rollouts from the pose-less start, keys prefixed `nopose_`."""
+    free = evaluate.rollout_cases(cfg.policy, traj, vel, None, cfg.workers, seed)
+    return {f"nopose_{k}": v for k, v in free.items()}
+
+
 def rollout_labels(cfg, traj, vel, pose, seed):
     """Both label sets of pairs: rollouts started from j0 and from the pose-less start."""
-    out = evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed)
-    free = evaluate.rollout_cases(cfg.policy, traj, vel, None, cfg.workers, seed)
-    return {**out, **{f"nopose_{k}": v for k, v in free.items()}}
+    return {**evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed),
+            **nopose_labels(cfg, traj, vel, seed)}
 
 
 def build_cache(cfg):
@@ -163,9 +168,8 @@ def build_cache(cfg):
             if "train_nopose_plausibility" not in data:
                 print(f"train_locoval: adding the pose-less starts' labels to {cfg.cache}")
                 for name, seed in (("train", cfg.seed), ("test", cfg.seed + 1_000_000)):
-                    free = evaluate.rollout_cases(cfg.policy, data[f"{name}_traj"], data[f"{name}_vel"], None,
-                                                  cfg.workers, seed)
-                    data.update({f"{name}_nopose_{k}": v for k, v in free.items()})
+                    free = nopose_labels(cfg, data[f"{name}_traj"], data[f"{name}_vel"], seed)
+                    data.update({f"{name}_{k}": v for k, v in free.items()})
                 atomic_save_npz(cfg.cache, **data)
             print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
             return data
