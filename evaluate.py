@@ -38,7 +38,7 @@ from tqdm import tqdm
 
 from common.config import load_config, save_config
 from common.io import DataError, atomic_save_npz, atomic_write_text, read_npz, seed_everything
-from common.humanoid import CONTROL_HZ, HumanoidEnv, InitialStates
+from common.humanoid import CONTROL_HZ, START_PHASE, HumanoidEnv, InitialStates
 from common.trajectories import FPS, HORIZON, POINTS, GeneratorConfig, generate, heading_change, mean_speed
 
 
@@ -130,11 +130,6 @@ def build_cases(cfg):
 
 
 # ---------------------------------------------------------------- locomotion rollouts
-# h0 of a case without a pose: the walk clip at this phase of its cycle, the start the committed
-# humanoid stays up best from (chosen on validation paths: checkpoints/README.md)
-START_PHASE = 0.6875
-
-
 @dataclasses.dataclass
 class LocomotionConfig:
     checkpoint: str = "checkpoints/locomotion.pt"

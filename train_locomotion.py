@@ -36,8 +36,8 @@ import torch
 from tqdm import tqdm
 
 from common.config import load_config, save_config
-from common.humanoid import (CLIPS, STATE_SIZE, HumanoidEnv, InitialStates, RewardConfig, heading_yup,
-                             place)
+from common.humanoid import (CLIPS, START_PHASE, STATE_SIZE, HumanoidEnv, InitialStates, RewardConfig,
+                             heading_yup, place)
 from common.io import DataError, atomic_torch_save, load_torch, seed_everything
 from common.policy import LocomotionPolicy, load_policy
 from common.schema import load
@@ -87,6 +87,7 @@ class Config:
     p_sharp: float = 0.15
     p_slow: float = 0.0              # episodes that start slow and stay slow (standing, shuffling)
     slow_speed: float = 0.3          # ... their speeds are uniform in [0, slow_speed] m/s
+    p_case_start: float = 0.0        # h0 = evaluate.py's start of a case without a pose (START_PHASE)
     resume: bool = False
 
 
@@ -198,15 +199,22 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
     path that starts at the clip's speed within +-heading_noise_deg of the body's heading (or,
     with p_real_paths, a real train-split future turned the same way); the root velocity is set
     to tau_f's first step, as evaluate.py sets up a case. With p_slow the generated path starts
-    and stays below `slow_speed` (a walking h0 that has to stop: evaluate's standing cases)."""
-    if poses is not None and rng.uniform() < cfg.p_init_poses:
-        state = states.for_case(np.zeros((2, 2)), np.zeros(2), poses[rng.integers(len(poses))], rng)
+    and stays below `slow_speed` (a walking h0 that has to stop: evaluate's standing cases). With
+    p_case_start, h0 is instead evaluate.py's start of a case without a pose: the walk clip at
+    START_PHASE, facing along and moving at tau_f's first step (a generated path then starts at
+    its own speed, as evaluate's generator cases do)."""
+    case_start = cfg.p_case_start > 0 and rng.uniform() < cfg.p_case_start
+    if case_start:
+        state, speed, heading = None, None, rng.uniform(-np.pi, np.pi)
     else:
-        clip = cfg.init_clips[rng.integers(len(cfg.init_clips))]
-        state = states.lib.state(clip, rng.uniform(0, states.lib.duration(clip)))
-    state = place(state, [0.0, 0.0], rng.uniform(-np.pi, np.pi))
-    speed = float(np.hypot(state.base_vel[0], state.base_vel[2]))
-    heading = heading_yup(state.base_orn) + np.deg2rad(cfg.heading_noise_deg) * rng.uniform(-1, 1)
+        if poses is not None and rng.uniform() < cfg.p_init_poses:
+            state = states.for_case(np.zeros((2, 2)), np.zeros(2), poses[rng.integers(len(poses))], rng)
+        else:
+            clip = cfg.init_clips[rng.integers(len(cfg.init_clips))]
+            state = states.lib.state(clip, rng.uniform(0, states.lib.duration(clip)))
+        state = place(state, [0.0, 0.0], rng.uniform(-np.pi, np.pi))
+        speed = float(np.hypot(state.base_vel[0], state.base_vel[2]))
+        heading = heading_yup(state.base_orn) + np.deg2rad(cfg.heading_noise_deg) * rng.uniform(-1, 1)
     if paths is not None and rng.uniform() < cfg.p_real_paths:
         p = paths[rng.integers(len(paths))]
         step = p[min(2, len(p) - 1)] - p[0]
@@ -217,7 +225,10 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
                         points=int(round(cfg.horizon * FPS)) + 1)
     else:
         traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=int(round(cfg.horizon * FPS)) + 1)
-    return place(state, traj[0], heading_yup(state.base_orn), velocity=(traj[1] - traj[0]) * FPS), traj
+    v_root0 = (traj[1] - traj[0]) * FPS
+    if case_start:
+        return states.for_case(traj, v_root0, None, rng, phase=START_PHASE), traj
+    return place(state, traj[0], heading_yup(state.base_orn), velocity=v_root0), traj
 
 
 def worker(conn, cfg, parent):

@@ -1,6 +1,6 @@
-out: out/exp_b.pt
+out: out/phase7_a.pt
 seed: 0
-iterations: 3000
+iterations: 3700
 workers: 1
 steps_per_worker: 1024
 horizon: 4.8
@@ -18,7 +18,7 @@ noise_end: 0.005
 noise_anneal_iters: 200
 critic_warmup: 0
 warm_start: true
-init_from: out/locomotion_phase4_end.pt
+init_from: ''
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
 heading_noise_deg: 30.0
 init_clips:
@@ -44,6 +44,7 @@ speed_min: 0.0
 speed_max: 2.5
 p_stop: 0.1
 p_sharp: 0.15
-p_slow: 0.15
+p_slow: 0.25
 slow_speed: 0.3
-resume: false
+p_case_start: 0.5
+resume: true

@@ -10,4 +10,5 @@ p_jagged: 0.2
 cache: out/locoval_pairs_jagged.npz
 hard_cases: [out/exp_hard/hard_r1.npz]
 out_dir: out/locoval_hard1
-# labelled by the committed humanoid (checkpoints/locomotion.pt, sha256 a49eca257285da6c...)
+# labelled by the humanoid checkpoints/locomotion_v2.pt (sha256 a49eca257285da6c...)
+policy: checkpoints/locomotion_v2.pt

@@ -8,4 +8,5 @@ eth_ucy: ../shared/data/eth_ucy
 p_jagged: 0.2
 cache: out/locoval_pairs_jagged.npz
 out_dir: out/locoval_jagged
-# labelled by the committed humanoid (checkpoints/locomotion.pt, sha256 a49eca257285da6c...)
+# labelled by the humanoid checkpoints/locomotion_v2.pt (sha256 a49eca257285da6c...)
+policy: checkpoints/locomotion_v2.pt

@@ -281,3 +281,17 @@ def test_slow_episodes_start_and_stay_slow():
         speeds = np.linalg.norm(np.diff(traj, axis=0), axis=-1) * 2.5
         assert speeds.max() <= 0.3 + 1e-9
         assert np.hypot(state.base_vel[0], state.base_vel[2]) <= 0.3 + 1e-9
+
+
+def test_case_start_episodes_start_as_evaluate_starts_a_case():
+    from common.humanoid import START_PHASE
+    from common.trajectories import GeneratorConfig
+    cfg = train_locomotion.Config(p_case_start=1.0)
+    rng = np.random.default_rng(0)
+    states = InitialStates()
+    for _ in range(5):
+        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), None, None)
+        expected = states.for_case(traj, (traj[1] - traj[0]) * 2.5, None, rng, phase=START_PHASE)
+        assert state.phase == pytest.approx(START_PHASE)
+        assert np.allclose(state.base_pos, expected.base_pos) and np.allclose(state.base_orn, expected.base_orn)
+        assert np.allclose([state.base_vel[0], -state.base_vel[2]], (traj[1] - traj[0]) * 2.5)
