@@ -6,9 +6,11 @@
 #                                 against the committed, the jagged-path and the hard-negative LocoVal:
 #                                 head speed and motion-primitive chi-square (needs `demo` first; ~1 h)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
-#                                 leave-one-out split (alpha = 0)
+#                                 leave-one-out split (alpha = 0); LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
-#                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1)
+#                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1);
+#                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
+#                                 out/tables/eth_ucy_emloco_x_<scene>, results/eth_ucy_*_x_<scene>.md
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
 #   bash run_tables.sh eth_ucy_ensemble   experiment: zara1 / hotel EmLoco predictors trained against a
 #                                 mean of five LocoVals (seeds 0-4; after eth_ucy_emloco; ~1 h)
@@ -35,6 +37,8 @@ ALPHA=${ALPHA:-1}                       # the chosen EmLoco weight (see results/
 ROUNDS=${ROUNDS:-4}                     # demo_exploit: hard-negative rounds
 SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot: the seeds trained (one predictor per seed and split)
 SCENES=${SCENES:-zara1 hotel}           # eth_ucy_emloco / eth_ucy_ensemble: the scenes (one run each may go in parallel)
+LOCOVALS=${LOCOVALS:-checkpoints}       # eth_ucy_zero_shot / _emloco: the folder of the traj_vel LocoVal to train against ...
+TAG=${TAG:-}                            # ... and a suffix of its run folders and results files (an experiment)
 mkdir -p out/tables results
 
 demo() {
@@ -132,46 +136,46 @@ eth_ucy_zero_shot() {
             # predictions on the real time axis (true fps 25 / 6), continued at constant velocity to 4.8 s
             local true_fps=0 figures=()
             [ "$scene" = eth ] && true_fps=4.1666667
-            [ "$seed" = 0 ] && figures=(--figures "$out/figures" --figure-lambda 0.5)
-            $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval checkpoints/locoval_traj_vel.pt \
-                --lambdas "[0.75, 0.8, 0.85, 0.5, 0.4]" --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics.json"
+            [ "$seed" = 0 ] && figures=(--figures "$out/figures$TAG" --figure-lambda 0.5)
+            $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel.pt" \
+                --lambdas "[0.75, 0.8, 0.85, 0.5, 0.4]" --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics$TAG.json"
         done
     done
     # the table: every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
     for scene in eth hotel univ zara1 zara2; do
         for seed in ${SEEDS_TABLE:-$SEEDS}; do
-            names+=("$scene"); files+=("out/tables/eth_ucy/$scene/seed$seed/metrics.json")
+            names+=("$scene"); files+=("out/tables/eth_ucy/$scene/seed$seed/metrics$TAG.json")
         done
     done
     local IFS=,
-    $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out results/eth_ucy_zero_shot.md \
-        --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal; mean ± std over seeds ${SEEDS_TABLE:-$SEEDS}"
+    $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out "results/eth_ucy_zero_shot$TAG.md" \
+        --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal ($LOCOVALS); mean ± std over seeds ${SEEDS_TABLE:-$SEEDS}"
 }
 
 eth_ucy_emloco() {
     check_eth_ucy
     local scene
     for scene in $SCENES; do
-        local dir="out/tables/eth_ucy_emloco_$scene" chosen
+        local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen
         # alpha chosen on the validation split: seed 0 of each alpha (results/eth_ucy_alpha_<scene>.md),
         # the alpha > 0 of lowest validation minADE, then 3 seeds of alpha = 0, it and $ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval checkpoints/locoval_traj_vel.pt --alphas "[0, 0.03, 0.1, 0.3, $ALPHA]" --seeds "[0]" \
+            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0, 0.03, 0.1, 0.3, $ALPHA]" --seeds "[0]" \
             --sweep-dir "$dir" --resume true
-        cp "$dir/table.md" "results/eth_ucy_alpha_$scene.md"
+        cp "$dir/table.md" "results/eth_ucy_alpha${TAG}_$scene.md"
         chosen=$($PY -c 'import json, sys; runs = [r for r in json.load(open(sys.argv[1]))["runs"] if r["alpha"] > 0]
 print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
         echo "run_tables: $scene: alpha = $chosen chosen on validation"
         local alphas="0, $chosen" runs=("alpha = 0:$dir/alpha0" "alpha = $chosen (chosen on validation):$dir/alpha$chosen")
         if [ "$chosen" != "$ALPHA" ]; then alphas="$alphas, $ALPHA"; runs+=("alpha = $ALPHA:$dir/alpha$ALPHA"); fi
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval checkpoints/locoval_traj_vel.pt --alphas "[$alphas]" --seeds "[0, 1, 2]" \
+            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[$alphas]" --seeds "[0, 1, 2]" \
             --sweep-dir "$dir" --resume true
-        cp "$dir/table.md" "results/eth_ucy_emloco_$scene.md"
+        cp "$dir/table.md" "results/eth_ucy_emloco${TAG}_$scene.md"
         # head speed and motion primitives of the same checkpoints (is the gain an exploit?)
-        motion_tables "results/eth_ucy_emloco_${scene}_motion.md" \
+        motion_tables "results/eth_ucy_emloco${TAG}_${scene}_motion.md" \
             "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s LocoVal" \
-            "traj_vel:checkpoints/locoval_traj_vel.pt" "${runs[@]}"
+            "traj_vel:$LOCOVALS/locoval_traj_vel.pt" "${runs[@]}"
     done
 }
 
