@@ -83,7 +83,7 @@ TASK_POINTS, TASK_DT = POINTS, 1.0 / FPS       # the case-file horizon: 13 point
 STATE_SIZE, TASK_SIZE = 197, 2 * TASK_POINTS
 _TASK_STEPS = np.arange(TASK_POINTS) * round(TASK_DT * CONTROL_HZ)   # 0, 12, ..., 144 control steps
 # h0 of a case without a pose (evaluate.py): the walk clip at this phase of its cycle, the start the
-# committed humanoid stays up best from (chosen on validation paths: checkpoints/README.md)
+# phase-5 humanoid (locomotion_v2.pt) stayed up best from (chosen on validation paths: checkpoints/README.md)
 START_PHASE = 0.6875
 CLIPS = ["humanoid3d_walk.txt", "humanoid3d_run.txt", "walker/0walk_forward.txt",
          "walker/turn_left0.txt", "walker/turn_left1.txt", "walker/turn_right0.txt",
