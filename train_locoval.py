@@ -157,6 +157,11 @@ def rollout_labels(cfg, traj, vel, pose, seed):
             **nopose_labels(cfg, traj, vel, seed)}
 
 
+def splits(cfg):
+    """(name, pairs, seed) of the training and held-out pairs: the seed samples and labels them."""
+    return (("train", cfg.n_pairs, cfg.seed), ("test", cfg.n_test, cfg.seed + 1_000_000))
+
+
 def build_cache(cfg):
     """Sample and label the training and held-out pairs, or reuse the cache if it matches (a cache
     of an older version without the `nopose_` labels gets only those added)."""
@@ -167,7 +172,7 @@ def build_cache(cfg):
                 and len(data["test_traj"]) == cfg.n_test:
             if "train_nopose_plausibility" not in data:
                 print(f"train_locoval: adding the pose-less starts' labels to {cfg.cache}")
-                for name, seed in (("train", cfg.seed), ("test", cfg.seed + 1_000_000)):
+                for name, _, seed in splits(cfg):
                     free = nopose_labels(cfg, data[f"{name}_traj"], data[f"{name}_vel"], seed)
                     data.update({f"{name}_{k}": v for k, v in free.items()})
                 atomic_save_npz(cfg.cache, **data)
@@ -183,7 +188,7 @@ def build_cache(cfg):
         poses = heading_aligned(d["pose"][keep].astype(np.float64))
     states = InitialStates()
     data = {"policy": np.asarray(pid)}
-    for name, n, seed in (("train", cfg.n_pairs, cfg.seed), ("test", cfg.n_test, cfg.seed + 1_000_000)):
+    for name, n, seed in splits(cfg):
         rng = np.random.default_rng(seed)
         traj, vel, pose, source = sample_pairs(n, rng, cfg, states, real, poses)
         data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose, f"{name}_source": source,
