@@ -165,12 +165,17 @@ def rollout(env, policy, state, traj, record=None):
 _worker = {}
 
 
+def policy_env(ck, states):
+    """The environment a locomotion checkpoint `ck` was trained in (its outer-loop lead)."""
+    return HumanoidEnv(library=states.lib, lead=ck.get("config", {}).get("lead", 0.0))
+
+
 def _init_worker(checkpoint):
     from common.policy import load_policy
     torch.set_num_threads(1)
-    _worker["policy"], _ = load_policy(checkpoint)
+    _worker["policy"], ck = load_policy(checkpoint)
     _worker["states"] = InitialStates()
-    _worker["env"] = HumanoidEnv(library=_worker["states"].lib)
+    _worker["env"] = policy_env(ck, _worker["states"])
 
 
 def case_state(states, traj, vel, pose, i, seed, start_phase):
@@ -217,11 +222,11 @@ def film(cfg, path, frames=6):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from common.policy import load_policy
-    policy, _ = load_policy(cfg.checkpoint)
+    policy, ck = load_policy(cfg.checkpoint)
     cases = check_cases(read_npz(cfg.cases), cfg.cases)
     i = cfg.film
     states = InitialStates()
-    env = HumanoidEnv(library=states.lib)
+    env = policy_env(ck, states)
     traj = cases["trajectory"]
     state = case_state(states, traj, cases.get("velocity"), cases.get("pose"), i, cfg.seed, cfg.start_phase)
     shots, path_xy = [], []

@@ -14,7 +14,8 @@ control, stable PD; an episode starts from a mocap state h0 (any phase of walk, 
 at the origin with a random heading, and follows a generated trajectory tau_f (common/
 trajectories.py) whose start direction is the humanoid's heading +- `heading_noise_deg`, for
 `horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power
-[+ w_vel exp(-2 |v_root - v_path|^2), off by default].
+[+ w_vel exp(-2 |v_root - v_path|^2), off by default]; `lead` > 0 shows the policy the path moved
+by lead (target now - root) (off by default).
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -81,6 +82,8 @@ class Config:
     w_power: float = 2e-4
     w_vel: float = 0.0               # optional root-velocity term (common/humanoid.py), not PACER's
     max_dist: float = 2.0
+    lead: float = 0.0                # outer-loop lead of the task input (common/humanoid.py); saved in
+                                     # the checkpoint, so evaluate.py rolls out with the same
     speed_min: float = 0.0
     speed_max: float = 3.0
     p_stop: float = 0.1
@@ -236,7 +239,7 @@ def worker(conn, cfg, parent):
     states = InitialStates()
     env = HumanoidEnv(RewardConfig(w_traj=cfg.w_traj, w_style=cfg.w_style, w_power=cfg.w_power,
                                    w_vel=cfg.w_vel, max_dist=cfg.max_dist),
-                      library=states.lib)
+                      library=states.lib, lead=cfg.lead)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)
     paths, poses = load_sources(cfg)

@@ -13,13 +13,17 @@ Observation = DeepMimic's 197 numbers (phase, root height, then for the 15 links
 rotation (w x y z) relative to the root in the heading frame, then their linear and angular
 velocities), exactly as the shipped policies were trained on, followed by the task: the target
 root positions 0, 0.4, ..., 4.8 s ahead (13 points, PACER used 15 points 0.4 s apart) relative to
-the root in the heading frame (26 numbers). Reward (PACER's structure):
+the root in the heading frame (26 numbers), optionally shown with an outer-loop lead (`lead` k:
+every shown target is moved by k times the along-path part of (p(t) - root), p(t) the target now,
+along the path's direction of motion now, so a humanoid that lags sees the path further ahead;
+none where the path moves slower than LEAD_MIN_SPEED; k = 0 is the path as it is).
+Reward (PACER's structure):
     r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
       [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
        vanish when the humanoid lags a metre behind]
-d = root-to-target distance on the ground; theta_j = angle between joint j's rotation and the walk
-clip's at the current phase (DeepMimic's pose term); tau from the PD law (stable PD reports no
-torques). Episodes end when a body part other than the feet touches the ground (a fall) or, in
+d = root-to-target distance on the ground (to the path itself, whatever the lead); theta_j = angle
+between joint j's rotation and the walk clip's at the current phase (DeepMimic's pose term); tau
+from the PD law (stable PD reports no torques). Episodes end when a body part other than the feet touches the ground (a fall) or, in
 training, when the root is more than `max_dist` from the target.
 """
 import dataclasses
@@ -85,6 +89,7 @@ _TASK_STEPS = np.arange(TASK_POINTS) * round(TASK_DT * CONTROL_HZ)   # 0, 12, ..
 # h0 of a case without a pose (evaluate.py): the walk clip at this phase of its cycle, the start the
 # phase-5 humanoid (locomotion_v2.pt) stayed up best from (chosen on validation paths: checkpoints/README.md)
 START_PHASE = 0.6875
+LEAD_MIN_SPEED = 0.3      # m/s: no lead where the path moves slower (standing: no direction to lead along)
 CLIPS = ["humanoid3d_walk.txt", "humanoid3d_run.txt", "walker/0walk_forward.txt",
          "walker/turn_left0.txt", "walker/turn_left1.txt", "walker/turn_right0.txt",
          "walker/turn_right1.txt"]
@@ -290,11 +295,12 @@ class RewardConfig:
 
 
 class HumanoidEnv:
-    def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None):
+    def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None, lead=0.0):
         import pybullet as pb
         import pybullet_data
         self.pb = pb
         self.reward_cfg = reward or RewardConfig()
+        self.lead = float(lead)
         self.cid = pb.connect(pb.DIRECT)
         kw = {"physicsClientId": self.cid}
         pb.setAdditionalSearchPath(pybullet_data.getDataPath(), **kw)
@@ -393,8 +399,20 @@ class HumanoidEnv:
         # the targets (x, z): past the path's end every target is its last point, so start no later
         # than the last slice
         n = min(self.n, len(self._step_targets_xz) - _TASK_STEPS[-1] - 1)
-        for x, z in self._step_targets_xz[n:n + _TASK_STEPS[-1] + 1:_TASK_STEPS[1]]:
-            values += (x - px, z - pz)
+        ahead = self._step_targets_xz[n:n + _TASK_STEPS[-1] + 1:_TASK_STEPS[1]]
+        ex, ez = ahead[0][0] - px, ahead[0][1] - pz              # root to the target now
+        self._dist = math.hypot(ex, ez)
+        lx = lz = 0.0
+        if self.lead:
+            # the lead: along the path's direction of motion now (over 0.2 s), where it moves
+            (ax, az), (bx, bz) = self._step_targets_xz[max(n - 3, 0)], self._step_targets_xz[n + 3]
+            ux, uz = bx - ax, bz - az
+            norm2 = ux * ux + uz * uz
+            if norm2 > (LEAD_MIN_SPEED * 0.2) ** 2:
+                lag = self.lead * (ex * ux + ez * uz) / norm2
+                lx, lz = lag * ux, lag * uz
+        for x, z in ahead:
+            values += (x - px + lx, z - pz + lz)
         values += (c, s, -s, c, ch, sh, sh, ch, -sh, ch, ch, -sh, c, s, -s, c, c, s, -s, c, 1.0, 1.0, 1.0,
                    c, -s, -s, -c)
         self._product[_PRODUCT_AT] = values     # rows and matrix in one write, their zeros stay
@@ -420,8 +438,7 @@ class HumanoidEnv:
             pos, orn = self.pb.getBasePositionAndOrientation(self.body, physicsClientId=self.cid)
             links = self._links()
         head, rest = self._observation_parts(pos, heading_yup(orn), links)
-        # the task's first point is the target now
-        return np.concatenate((head, rest), dtype=np.float32), math.hypot(rest[-26], rest[-25])
+        return np.concatenate((head, rest), dtype=np.float32), self._dist
 
     # ------------------------------------------------------------ step
     def fallen(self, contacts=None):
