@@ -1,6 +1,6 @@
-out: out/phase7_a.pt
+out: out/phase8_b.pt
 seed: 0
-iterations: 3700
+iterations: 5000
 workers: 1
 steps_per_worker: 1024
 horizon: 4.8
@@ -40,6 +40,7 @@ w_style: 0.4
 w_power: 0.0002
 w_vel: 0.3
 max_dist: 2.0
+lead: 3.0
 speed_min: 0.0
 speed_max: 2.5
 p_stop: 0.1

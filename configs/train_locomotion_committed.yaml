@@ -1,4 +1,4 @@
-# The settings of the committed checkpoints/locomotion.pt (see checkpoints/README.md):
+# The settings of checkpoints/locomotion_v1.pt (phases 1-2; see checkpoints/README.md):
 #   python train_locomotion.py --config configs/train_locomotion_committed.yaml --iterations 547
 actor_lr: 1.0e-6
 speed_max: 2.5

@@ -1,9 +1,9 @@
-# Phase 3 (an experiment, not committed; see checkpoints/README.md): continues the committed
-# checkpoint with slow / standing episodes and real train-split paths added:
+# Phase 3 (see checkpoints/README.md): continues locomotion_v1.pt (then the committed checkpoint)
+# with slow / standing episodes and real train-split paths added:
 #   python train_locomotion.py --config configs/train_locomotion_phase3.yaml
 # Real paths: the demo's train split and the two ETH/UCY recordings in no test split used here
 # (zara03, uni_examples), as for the LocoVal, so hotel / univ / zara1 / zara2 test futures stay unseen.
-init_from: checkpoints/locomotion.pt
+init_from: checkpoints/locomotion_v1.pt
 out: out/locomotion_phase3.pt
 iterations: 3000
 actor_lr: 1.0e-6

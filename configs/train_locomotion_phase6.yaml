@@ -1,5 +1,5 @@
-# Phase 6 (an experiment, not committed; see checkpoints/README.md): phase 5's run (the committed
-# checkpoints/locomotion.pt, written as out/exp_b.pt) continued with --resume true from its
+# Phase 6 (an experiment, not committed; see checkpoints/README.md): phase 5's run (then the committed
+# checkpoint, now checkpoints/locomotion_v2.pt, written as out/exp_b.pt) continued with --resume true from its
 # iteration 1557, one worker each, side by side:
 #   A  python train_locomotion.py --config configs/train_locomotion_phase6.yaml --out out/phase6_a.pt --resume true
 #   B  python train_locomotion.py --config configs/train_locomotion_phase6.yaml --out out/phase6_b.pt --resume true --w-vel 0.6

@@ -1,5 +1,5 @@
-# Phase 7 (an experiment; see checkpoints/README.md): phase 5's run (the committed
-# checkpoints/locomotion.pt, written as out/exp_b.pt) continued with --resume true from its
+# Phase 7 (an experiment; see checkpoints/README.md): phase 5's run (then the committed
+# checkpoint, now checkpoints/locomotion_v2.pt, written as out/exp_b.pt) continued with --resume true from its
 # iteration 1557, one worker each, side by side:
 #   A  python train_locomotion.py --config configs/train_locomotion_phase7.yaml --out out/phase7_a.pt --resume true
 #   B  python train_locomotion.py --config configs/train_locomotion_phase7.yaml --out out/phase7_b.pt --resume true --speed-max 1.8

@@ -1,5 +1,5 @@
-# Phase 8 (an experiment; see checkpoints/README.md): phase 7's run A (the committed
-# checkpoints/locomotion.pt, written as out/phase7_a.pt) continued with --resume true from its
+# Phase 8 (an experiment; see checkpoints/README.md): phase 7's run A (then the committed
+# checkpoint, now checkpoints/locomotion_v3.pt, written as out/phase7_a.pt) continued with --resume true from its
 # iteration 3300 with the outer-loop lead of the task input (`lead`: the policy sees the path moved
 # by lead x the along-path part of (target now - root), none on paths slower than 0.3 m/s). A probe
 # on the frozen phase-7 policy, validation files (ETH/UCY val success / no fall, standing no fall,

@@ -1,7 +1,8 @@
 # The settings of the committed checkpoints/locoval_*.pt (see checkpoints/README.md):
 #   python train_locoval.py --config configs/train_locoval_committed.yaml
 # Labelled by rollouts of the humanoid checkpoints/locomotion_v2.pt (sha256 a49eca257285da6c...; the
-# committed checkpoints/locomotion.pt until phase 7 replaced it: relabelling against that is next).
+# committed checkpoints/locomotion.pt until phase 7 replaced it; relabelled by phases 7 and 8 as
+# experiments: configs/train_locoval_v3.yaml, _v4.yaml).
 policy: checkpoints/locomotion_v2.pt
 # Real train-split paths: the demo tracks' train split and the two ETH/UCY recordings that are in
 # no test split used here (zara03, uni_examples), so hotel / univ / zara1 / zara2 test futures stay
