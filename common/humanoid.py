@@ -23,8 +23,8 @@ Reward (PACER's structure):
        vanish when the humanoid lags a metre behind]
 d = root-to-target distance on the ground (to the path itself, whatever the lead); theta_j = angle
 between joint j's rotation and the walk clip's at the current phase (DeepMimic's pose term); tau
-from the PD law (stable PD reports no torques). Episodes end when a body part other than the feet touches the ground (a fall) or, in
-training, when the root is more than `max_dist` from the target.
+from the PD law (stable PD reports no torques). Episodes end when a body part other than the feet
+touches the ground (a fall) or, in training, when the root is more than `max_dist` from the target.
 """
 import dataclasses
 import math
@@ -404,11 +404,12 @@ class HumanoidEnv:
         self._dist = math.hypot(ex, ez)
         lx = lz = 0.0
         if self.lead:
-            # the lead: along the path's direction of motion now (over 0.2 s), where it moves
+            # the lead: along the path's direction of motion now (its step over 6 control steps =
+            # 0.2 s, centred), where it moves
             (ax, az), (bx, bz) = self._step_targets_xz[max(n - 3, 0)], self._step_targets_xz[n + 3]
             ux, uz = bx - ax, bz - az
             norm2 = ux * ux + uz * uz
-            if norm2 > (LEAD_MIN_SPEED * 0.2) ** 2:
+            if norm2 > (LEAD_MIN_SPEED * 6 / CONTROL_HZ) ** 2:
                 lag = self.lead * (ex * ux + ez * uz) / norm2
                 lx, lz = lag * ux, lag * uz
         for x, z in ahead:
