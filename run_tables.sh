@@ -10,7 +10,8 @@
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
 #                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
-#                                 out/tables/eth_ucy_emloco_x_<scene>, results/eth_ucy_*_x_<scene>.md
+#                                 out/tables/eth_ucy_emloco_x_<scene>, results/eth_ucy_*_x_<scene>.md;
+#                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py)
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
 #   bash run_tables.sh eth_ucy_ensemble   experiment: zara1 / hotel EmLoco predictors trained against a
 #                                 mean of five LocoVals (seeds 0-4; after eth_ucy_emloco; ~1 h)
@@ -39,6 +40,7 @@ SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot: the seeds trained (
 SCENES=${SCENES:-zara1 hotel}           # eth_ucy_emloco / eth_ucy_ensemble: the scenes (one run each may go in parallel)
 LOCOVALS=${LOCOVALS:-checkpoints}       # eth_ucy_zero_shot / _emloco: the folder of the traj_vel LocoVal to train against ...
 TAG=${TAG:-}                            # ... and a suffix of its run folders and results files (an experiment)
+MIN_SPEED=${MIN_SPEED:-0}               # eth_ucy_emloco: train_htp.py --emloco-min-speed (0 = the seed's loss)
 mkdir -p out/tables results
 
 demo() {
@@ -161,7 +163,7 @@ eth_ucy_emloco() {
         # the alpha > 0 of lowest validation minADE, then 3 seeds of alpha = 0, it and $ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0, 0.03, 0.1, 0.3, $ALPHA]" --seeds "[0]" \
-            --sweep-dir "$dir" --resume true
+            --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "results/eth_ucy_alpha${TAG}_$scene.md"
         chosen=$($PY -c 'import json, sys; runs = [r for r in json.load(open(sys.argv[1]))["runs"] if r["alpha"] > 0]
 print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
@@ -170,7 +172,7 @@ print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
         if [ "$chosen" != "$ALPHA" ]; then alphas="$alphas, $ALPHA"; runs+=("alpha = $ALPHA:$dir/alpha$ALPHA"); fi
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[$alphas]" --seeds "[0, 1, 2]" \
-            --sweep-dir "$dir" --resume true
+            --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "results/eth_ucy_emloco${TAG}_$scene.md"
         # head speed and motion primitives of the same checkpoints (is the gain an exploit?)
         motion_tables "results/eth_ucy_emloco${TAG}_${scene}_motion.md" \

@@ -19,6 +19,9 @@ Loss (seed A.2):  L = L_T + alpha * L_E
          LocoVal is frozen (eval mode, requires_grad False): gradients reach the predictor through
          tau_hat only. Its variant decides the inputs: 'traj_vel_pose' for data with poses (samples
          whose last pose is absent or filtered out are left out of L_E), 'traj_vel' without.
+         Optional, not the seed's: `emloco_min_speed` > 0 leaves samples observed slower than it
+         (|v_root0| in m/s) out of L_E: a LocoVal learned from a humanoid that cannot hold still
+         (checkpoints/README.md) is no judge of a standing person's future.
 
 Masking during training (each off at 0; Social-Transmotion): modality level drops a sample's whole
 pose modality (the trajectory is always kept), keypoint level drops a joint in every frame, frame
@@ -57,6 +60,7 @@ class Config:
     heads: int = 1                   # K futures
     loss: str = "min"                # K > 1: min (minMSE) | mean (meanMSE) over heads
     alpha: float = 0.0               # EmLoco weight
+    emloco_min_speed: float = 0.0    # L_E only on samples observed at least this fast [m/s] (0 = all, seed)
     locoval: str = ""                # LocoVal checkpoint (needed for alpha > 0; scores val/test)
     lambda_: float = 0.8             # LocoVal filter threshold for the test metrics
     d_model: int = 64
@@ -108,14 +112,20 @@ def displacement_loss(pred, gt, kind):
     return (d.min(1).values if kind == "min" else d.mean(1)).mean()
 
 
-def emloco_loss(locoval, inp, pred, fps):
-    """mean over heads and batch of (LocoVal - 1)^2; pose variant: samples with a last pose only."""
+def emloco_loss(locoval, inp, pred, fps, min_speed=0.0):
+    """mean over heads and batch of (LocoVal - 1)^2; pose variant: samples with a last pose only;
+    min_speed > 0: samples whose v_root0 (last two observed positions) is at least that fast only."""
     pose = inp["pose"] if locoval.variant == "traj_vel_pose" else None
     s = score_predictions(locoval, inp["obs"], pred, fps, pose)  # (B, K)
-    if pose is None:
+    if pose is None and min_speed <= 0:
         return ((s - 1) ** 2).mean()
-    w = inp["pose_valid"][:, -1].to(s.dtype)[:, None]
-    return (w * (s - 1) ** 2).sum() / (w.sum() * s.shape[1]).clamp_min(1)
+    w = torch.ones(s.shape[0], dtype=s.dtype, device=s.device)   # (B,) samples in L_E
+    if pose is not None:
+        w = w * inp["pose_valid"][:, -1].to(s.dtype)
+    if min_speed > 0:
+        v_root0 = (inp["obs"][:, -1] - inp["obs"][:, -2]) * fps   # (B, 2), as the LocoVal's input
+        w = w * (v_root0.norm(dim=-1) >= min_speed).to(s.dtype)
+    return (w[:, None] * (s - 1) ** 2).sum() / (w.sum() * s.shape[1]).clamp_min(1)
 
 
 # ---------------------------------------------------------------- distributed
@@ -214,7 +224,7 @@ def train(cfg):
                 inp = rotate_inputs(inp, torch.rand(len(idx), generator=gen).to(device) * 2 * np.pi)
             pred = net(inp, training_masks(inp, cfg, gen))         # (B, K, Tp, 2)
             l_t = displacement_loss(pred, inp["gt"], cfg.loss)
-            l_e = emloco_loss(locoval, inp, pred, cfg.fps) if cfg.alpha > 0 else torch.zeros(())
+            l_e = emloco_loss(locoval, inp, pred, cfg.fps, cfg.emloco_min_speed) if cfg.alpha > 0 else torch.zeros(())
             loss = l_t + cfg.alpha * l_e
             opt.zero_grad(); loss.backward()
             torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)

@@ -115,6 +115,24 @@ def test_emloco_gradient_reaches_predictor_not_locoval(data, tmp_path):
     assert not locoval.training
 
 
+def test_emloco_min_speed_leaves_slow_samples_out(data, tmp_path):
+    from common.locoval import load_locoval
+    locoval = load_locoval(_locoval(str(tmp_path / "lv.pt")))
+    w = load_windows(data, "train", 9, 12, 2.5)
+    inp = make_inputs(w, np.arange(8), 9)
+    inp["obs"] = inp["obs"].clone()
+    inp["obs"][:4, -2] = inp["obs"][:4, -1]                  # samples 0-3 observed standing: v_root0 = 0
+    model = HTPModel(9, 12, heads=3, d_model=16, layers=1, social_layers=1, attn_heads=2)
+    pred = model(inp).detach().requires_grad_(True)
+    loss = train_htp.emloco_loss(locoval, inp, pred, 2.5, min_speed=0.3)
+    loss.backward()
+    assert (pred.grad[:4] == 0).all() and pred.grad[4:].abs().sum() > 0
+    # the moving samples' loss alone; 0 keeps every sample (the seed's loss)
+    moving = {k: v[4:] for k, v in inp.items()}
+    assert torch.allclose(loss, train_htp.emloco_loss(locoval, moving, pred[4:], 2.5, min_speed=0.3))
+    assert not torch.allclose(loss, train_htp.emloco_loss(locoval, inp, pred, 2.5))
+
+
 def test_momentary_observation_uses_no_unseen_frame(data, tmp_path):
     from common.locoval import load_locoval
     locoval = load_locoval(_locoval(str(tmp_path / "lv.pt")))
