@@ -45,7 +45,7 @@ import evaluate
 from common.config import load_config, save_config
 from common.htp import build_model, load_windows, make_inputs, predict, rotate_inputs, validity_masks
 from common.io import DataError, atomic_torch_save, atomic_write_text, file_digest, load_torch, seed_everything
-from common.locoval import load_locoval, score_predictions
+from common.locoval import load_locoval, observed_velocity, score_predictions
 
 
 @dataclasses.dataclass
@@ -123,8 +123,7 @@ def emloco_loss(locoval, inp, pred, fps, min_speed=0.0):
     if pose is not None:
         w = w * inp["pose_valid"][:, -1].to(s.dtype)
     if min_speed > 0:
-        v_root0 = (inp["obs"][:, -1] - inp["obs"][:, -2]) * fps   # (B, 2), as the LocoVal's input
-        w = w * (v_root0.norm(dim=-1) >= min_speed).to(s.dtype)
+        w = w * (observed_velocity(inp["obs"], fps).norm(dim=-1) >= min_speed).to(s.dtype)
     return (w[:, None] * (s - 1) ** 2).sum() / (w.sum() * s.shape[1]).clamp_min(1)
 
 

@@ -66,6 +66,11 @@ def canonicalise(tau_f, v_root0=None, j0=None):
     return torch.cat(parts, -1)
 
 
+def observed_velocity(obs, fps):
+    """v_root0 (B, 2) [m/s] from the last two observed positions of obs (B, To, 2)."""
+    return (obs[:, -1] - obs[:, -2]) * fps
+
+
 def inputs_from_predictions(obs, pred, fps, obs_pose=None):
     """LocoVal inputs for predicted futures, from observed frames only.
 
@@ -92,7 +97,7 @@ def inputs_from_predictions(obs, pred, fps, obs_pose=None):
         lo = pos.floor().long().clamp(max=full.shape[2] - 2)
         a = (pos - lo)[:, None]
         full = torch.cat([full[:, :, :1], full[:, :, lo] * (1 - a) + full[:, :, lo + 1] * a], 2)
-    v = ((obs[:, -1] - obs[:, -2]) * fps)[:, None].expand(B, K, 2)
+    v = observed_velocity(obs, fps)[:, None].expand(B, K, 2)
     j0 = None if obs_pose is None else obs_pose[:, -1][:, None].expand(B, K, 24, 3)
     return full, v, j0
 
