@@ -166,8 +166,9 @@ _worker = {}
 
 
 def policy_env(ck, states):
-    """The environment a locomotion checkpoint `ck` was trained in (its outer-loop lead)."""
-    return HumanoidEnv(library=states.lib, lead=ck.get("config", {}).get("lead", 0.0))
+    """The environment a locomotion checkpoint `ck` was trained in (its outer-loop leads)."""
+    cfg = ck.get("config", {})
+    return HumanoidEnv(library=states.lib, lead=cfg.get("lead", 0.0), lead_cross=cfg.get("lead_cross", 0.0))
 
 
 def _init_worker(checkpoint):

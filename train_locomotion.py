@@ -15,7 +15,7 @@ at the origin with a random heading, and follows a generated trajectory tau_f (c
 trajectories.py) whose start direction is the humanoid's heading +- `heading_noise_deg`, for
 `horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power
 [+ w_vel exp(-2 |v_root - v_path|^2), off by default]; `lead` > 0 shows the policy the path moved
-by lead (target now - root) (off by default).
+by lead (target now - root) along the path, `lead_cross` the same across it (off by default).
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -84,6 +84,7 @@ class Config:
     max_dist: float = 2.0
     lead: float = 0.0                # outer-loop lead of the task input (common/humanoid.py); saved in
                                      # the checkpoint, so evaluate.py rolls out with the same
+    lead_cross: float = 0.0          # ... and its part across the path
     speed_min: float = 0.0
     speed_max: float = 3.0
     p_stop: float = 0.1
@@ -239,7 +240,7 @@ def worker(conn, cfg, parent):
     states = InitialStates()
     env = HumanoidEnv(RewardConfig(w_traj=cfg.w_traj, w_style=cfg.w_style, w_power=cfg.w_power,
                                    w_vel=cfg.w_vel, max_dist=cfg.max_dist),
-                      library=states.lib, lead=cfg.lead)
+                      library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)
     paths, poses = load_sources(cfg)

@@ -1,6 +1,6 @@
-out: out/phase8_b.pt
+out: checkpoints/locomotion.pt
 seed: 0
-iterations: 5000
+iterations: 0
 workers: 1
 steps_per_worker: 1024
 horizon: 4.8
@@ -16,9 +16,9 @@ critic_lr: 0.001
 noise_start: 0.005
 noise_end: 0.005
 noise_anneal_iters: 200
-critic_warmup: 0
+critic_warmup: 3
 warm_start: true
-init_from: ''
+init_from: checkpoints/locomotion_v4.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
 heading_noise_deg: 30.0
 init_clips:
@@ -40,7 +40,8 @@ w_style: 0.4
 w_power: 0.0002
 w_vel: 0.3
 max_dist: 2.0
-lead: 3.0
+lead: 3.5
+lead_cross: 1.0
 speed_min: 0.0
 speed_max: 2.5
 p_stop: 0.1
@@ -48,4 +49,4 @@ p_sharp: 0.15
 p_slow: 0.25
 slow_speed: 0.3
 p_case_start: 0.5
-resume: true
+resume: false

@@ -16,7 +16,9 @@ root positions 0, 0.4, ..., 4.8 s ahead (13 points, PACER used 15 points 0.4 s a
 the root in the heading frame (26 numbers), optionally shown with an outer-loop lead (`lead` k:
 every shown target is moved by k times the along-path part of (p(t) - root), p(t) the target now,
 along the path's direction of motion now, so a humanoid that lags sees the path further ahead;
-none where the path moves slower than LEAD_MIN_SPEED; k = 0 is the path as it is).
+and `lead_cross` c: moved by c times the part across it, so one that drifts off sideways sees
+the path further over; neither where the path moves slower than LEAD_MIN_SPEED; 0 is the path as
+it is).
 Reward (PACER's structure):
     r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
       [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
@@ -295,12 +297,13 @@ class RewardConfig:
 
 
 class HumanoidEnv:
-    def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None, lead=0.0):
+    def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None, lead=0.0,
+                 lead_cross=0.0):
         import pybullet as pb
         import pybullet_data
         self.pb = pb
         self.reward_cfg = reward or RewardConfig()
-        self.lead = float(lead)
+        self.lead, self.lead_cross = float(lead), float(lead_cross)
         self.cid = pb.connect(pb.DIRECT)
         kw = {"physicsClientId": self.cid}
         pb.setAdditionalSearchPath(pybullet_data.getDataPath(), **kw)
@@ -403,15 +406,19 @@ class HumanoidEnv:
         ex, ez = ahead[0][0] - px, ahead[0][1] - pz              # root to the target now
         self._dist = math.hypot(ex, ez)
         lx = lz = 0.0
-        if self.lead:
-            # the lead: along the path's direction of motion now (its step over 6 control steps =
+        if self.lead or self.lead_cross:
+            # the lead: along the path's direction of motion now u (its step over 6 control steps =
             # 0.2 s, centred), where it moves
             (ax, az), (bx, bz) = self._step_targets_xz[max(n - 3, 0)], self._step_targets_xz[n + 3]
             ux, uz = bx - ax, bz - az
             norm2 = ux * ux + uz * uz
             if norm2 > (LEAD_MIN_SPEED * 6 / CONTROL_HZ) ** 2:
-                lag = self.lead * (ex * ux + ez * uz) / norm2
+                along = (ex * ux + ez * uz) / norm2
+                lag = self.lead * along
                 lx, lz = lag * ux, lag * uz
+                # the cross lead: the part of (p(t) - root) across u, times lead_cross
+                lx += self.lead_cross * (ex - along * ux)
+                lz += self.lead_cross * (ez - along * uz)
         for x, z in ahead:
             values += (x - px + lx, z - pz + lz)
         values += (c, s, -s, c, ch, sh, sh, ch, -sh, ch, ch, -sh, c, s, -s, c, c, s, -s, c, 1.0, 1.0, 1.0,

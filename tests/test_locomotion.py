@@ -122,20 +122,23 @@ def test_observation_matches_its_definition(env, lib, pretrained):
 
 def test_lead_moves_the_shown_path_along_it_but_not_the_measured_distance(env, lib):
     """With lead k the task shows every target moved by k times the along-path part of (target now -
-    root), and not at all on a standing path; the distance the reward and the evaluation use stays
-    the one to the path itself."""
+    root), with lead_cross c also by c times the part across the path, and not at all on a standing
+    path; the distance the reward and the evaluation use stays the one to the path itself."""
     state = place(lib.state("humanoid3d_walk.txt", 0.4), [0.0, 0.0], 0.7)
-    led = HumanoidEnv(library=lib, lead=1.5)
-    moving = np.cumsum(np.full((13, 2), [0.3, 0.2]), 0) + [0.1, -0.5]    # starts 0.5 m off the root
-    for traj in (moving, np.full((13, 2), [0.3, -0.4])):               # moving, standing 0.5 m off
-        (obs, d), (obs_led, d_led) = [(e.reset(state, traj), e.observe()[1]) for e in (env, led)]
-        task, task_led = obs[-26:].reshape(13, 2), obs_led[-26:].reshape(13, 2)
-        u = task[1] - task[0]
-        u = u / np.linalg.norm(u) if np.linalg.norm(u) > 0 else u       # along the path (heading frame)
-        assert d == pytest.approx(0.5, abs=0.02) and d_led == pytest.approx(d, abs=1e-6)
-        assert np.allclose(task_led, task + 1.5 * (task[0] @ u) * u, atol=1e-5)
-        assert np.allclose(obs_led[:-26], obs[:-26])
-    led.close()
+    for k, c in ((1.5, 0.0), (0.0, 0.8), (1.5, 0.8)):
+        led = HumanoidEnv(library=lib, lead=k, lead_cross=c)
+        moving = np.cumsum(np.full((13, 2), [0.3, 0.2]), 0) + [0.1, -0.5]    # starts 0.5 m off the root
+        for traj in (moving, np.full((13, 2), [0.3, -0.4])):               # moving, standing 0.5 m off
+            (obs, d), (obs_led, d_led) = [(e.reset(state, traj), e.observe()[1]) for e in (env, led)]
+            task, task_led = obs[-26:].reshape(13, 2), obs_led[-26:].reshape(13, 2)
+            u = task[1] - task[0]
+            u = u / np.linalg.norm(u) if np.linalg.norm(u) > 0 else u       # along the path (heading frame)
+            along = (task[0] @ u) * u
+            cross = task[0] - along if np.linalg.norm(u) > 0 else 0.0
+            assert d == pytest.approx(0.5, abs=0.02) and d_led == pytest.approx(d, abs=1e-6)
+            assert np.allclose(task_led, task + k * along + c * cross, atol=1e-5)
+            assert np.allclose(obs_led[:-26], obs[:-26])
+        led.close()
 
 
 def test_case_starts_without_a_pose_use_the_start_phase(lib):
