@@ -14,7 +14,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from common.humanoid import DOFS, JOINT_IDS, JOINTS, KD, KP, SIM_HZ, HumanoidEnv  # noqa: E402
+from common.humanoid import DOFS, JOINT_IDS, JOINTS, KD, KP, SIM_HZ, HumanoidEnv, pd_targets  # noqa: E402
 
 ANKLE = JOINTS.index("right_ankle")
 
@@ -33,7 +33,7 @@ def bend(env, state, torque, seconds, kp_scale=1.0, kd_scale=1.0):
     env.reset(state, np.zeros((13, 2)))
     kp = [p * (kp_scale if k == ANKLE else 1) for k, p in enumerate(KP)]
     kd = [d * (kd_scale if k == ANKLE else 1) for k, d in enumerate(KD)]
-    targets = [[0, 0, 0, 1.0] if d == 4 else [0.0] for d in DOFS]
+    targets = pd_targets(np.zeros(sum(DOFS)))                     # every joint at its rest angle
     foot = JOINT_IDS[ANKLE]
     for _ in range(int(seconds * SIM_HZ)):
         pb.setJointMotorControlMultiDofArray(env.body, JOINT_IDS, pb.STABLE_PD_CONTROL, targetPositions=targets,
