@@ -19,7 +19,10 @@ Locomotion rollout of a case: the initial state h0 is a mocap frame of the shipp
 to `pose` when given (nearest clip pose after heading alignment) and otherwise a walk-clip frame,
 placed at trajectory[0], facing along `velocity` (or along the path), with its root velocity set
 to `velocity` (or to the path's first step). The policy acts deterministically for 4.8 s; a body
-part other than the feet touching the ground is a fall and ends the rollout. Per case:
+part other than the feet touching the ground is a fall and ends the rollout. A checkpoint with a
+stand skill (`stand_radius` > 0 in its config, common/humanoid.py) hands a path that stays within
+that mean distance of its start to it instead: the humanoid starts standing at h0's place,
+heading and root velocity, and holds still. Per case:
     fell, time_to_fall (4.8 when it did not fall), mean_error, final_error  (root-to-target, m;
     over the steps before a fall), success = not fell and mean_error <= 0.3, and
     plausibility = (1 / S) sum_{s=1..S} exp(-2 d_s^2), with d_s := inf after a fall,
@@ -166,9 +169,11 @@ _worker = {}
 
 
 def policy_env(ck, states):
-    """The environment a locomotion checkpoint `ck` was trained in (its outer-loop leads)."""
+    """The environment a locomotion checkpoint `ck` is rolled out in (its outer-loop leads, its stand
+    skill's radius)."""
     cfg = ck.get("config", {})
-    return HumanoidEnv(library=states.lib, lead=cfg.get("lead", 0.0), lead_cross=cfg.get("lead_cross", 0.0))
+    return HumanoidEnv(library=states.lib, lead=cfg.get("lead", 0.0), lead_cross=cfg.get("lead_cross", 0.0),
+                       stand_radius=cfg.get("stand_radius", 0.0))
 
 
 def _init_worker(checkpoint):

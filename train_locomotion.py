@@ -15,7 +15,9 @@ at the origin with a random heading, and follows a generated trajectory tau_f (c
 trajectories.py) whose start direction is the humanoid's heading +- `heading_noise_deg`, for
 `horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power
 [+ w_vel exp(-2 |v_root - v_path|^2), off by default]; `lead` > 0 shows the policy the path moved
-by lead (target now - root) along the path, `lead_cross` the same across it (off by default).
+by lead (target now - root) along the path, `lead_cross` the same across it (off by default);
+`stand_radius` > 0 hands the paths that stay that close to their start to the stand skill in the
+rollouts of evaluate.py (training always runs the walk: the stand skill is a fixed controller).
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -85,6 +87,9 @@ class Config:
     lead: float = 0.0                # outer-loop lead of the task input (common/humanoid.py); saved in
                                      # the checkpoint, so evaluate.py rolls out with the same
     lead_cross: float = 0.0          # ... and its part across the path
+    stand_radius: float = 0.0        # the stand skill (common/humanoid.py) takes the paths whose mean
+                                     # distance from their start is <= this in evaluate.py's rollouts;
+                                     # saved in the checkpoint, not used in training (nothing to learn)
     speed_min: float = 0.0
     speed_max: float = 3.0
     p_stop: float = 0.1

@@ -27,6 +27,16 @@ d = root-to-target distance on the ground (to the path itself, whatever the lead
 between joint j's rotation and the walk clip's at the current phase (DeepMimic's pose term); tau
 from the PD law (stable PD reports no torques). Episodes end when a body part other than the feet
 touches the ground (a fall) or, in training, when the root is more than `max_dist` from the target.
+
+The stand skill (`stand_radius` r > 0; evaluation only, nothing of it is learned): the walk cannot
+hold still (stable PD is too soft against the ground: checkpoints/README.md, "Holding still"), so a
+path whose mean distance from its start is at most r is handed to a fixed controller instead of
+the policy: the humanoid starts standing (all joints at zero, h0's place, heading and root
+velocity) and holds that pose with POSITION_CONTROL motors (constraints inside the contact solve,
+so the ground's force is in them), its ankles pitched by a balance law on the whole body's centre
+of mass c relative to the ankles, in the heading frame:
+    pitch = STAND_KC * (c_fwd - STAND_COM_AHEAD) + STAND_DC * v_fwd     (v: c's velocity)
+the policy's actions are ignored on such paths.
 """
 import dataclasses
 import math
@@ -92,6 +102,9 @@ _TASK_STEPS = np.arange(TASK_POINTS) * round(TASK_DT * CONTROL_HZ)   # 0, 12, ..
 # phase-5 humanoid (locomotion_v2.pt) stayed up best from (chosen on validation paths: checkpoints/README.md)
 START_PHASE = 0.6875
 LEAD_MIN_SPEED = 0.3      # m/s: no lead where the path moves slower (standing: no direction to lead along)
+# the stand skill's balance law (module docstring; measured on standing starts, checkpoints/README.md)
+STAND_KC, STAND_DC = -5.0, -2.0   # rad per m of centre-of-mass offset, rad per m/s of its velocity
+STAND_COM_AHEAD = 0.045           # m: the centre of mass held over mid-foot (soles span -0.04..0.13 m)
 CLIPS = ["humanoid3d_walk.txt", "humanoid3d_run.txt", "walker/0walk_forward.txt",
          "walker/turn_left0.txt", "walker/turn_left1.txt", "walker/turn_right0.txt",
          "walker/turn_right1.txt"]
@@ -267,6 +280,12 @@ class InitialStates:
 
 
 # ---------------------------------------------------------------- actions
+def standing_path(traj, radius):
+    """Whether a path (T, 2) is one for the stand skill: its mean distance from its start <= radius."""
+    traj = np.asarray(traj, float)
+    return radius > 0 and float(np.linalg.norm(traj - traj[0], axis=-1).mean()) <= radius
+
+
 def pd_targets(action):
     """DeepMimic's action (36,) -> PD targets for setJointMotorControlMultiDofArray, a list per
     joint: a quaternion (x y z w) per spherical joint from its (angle, axis), an angle per revolute
@@ -298,12 +317,13 @@ class RewardConfig:
 
 class HumanoidEnv:
     def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None, lead=0.0,
-                 lead_cross=0.0):
+                 lead_cross=0.0, stand_radius=0.0):
         import pybullet as pb
         import pybullet_data
         self.pb = pb
         self.reward_cfg = reward or RewardConfig()
         self.lead, self.lead_cross = float(lead), float(lead_cross)
+        self.stand_radius = float(stand_radius)
         self.cid = pb.connect(pb.DIRECT)
         kw = {"physicsClientId": self.cid}
         pb.setAdditionalSearchPath(pybullet_data.getDataPath(), **kw)
@@ -320,14 +340,9 @@ class HumanoidEnv:
         pb.changeDynamics(self.body, -1, lateralFriction=0.9, linearDamping=0, angularDamping=0, **kw)
         for j in range(pb.getNumJoints(self.body, **kw)):
             pb.changeDynamics(self.body, j, lateralFriction=0.9, **kw)
-        for j in JOINT_IDS:   # no default motors: only the PD targets below move the joints
-            pb.setJointMotorControl2(self.body, j, pb.POSITION_CONTROL, targetPosition=0,
-                                     positionGain=0, targetVelocity=0, force=0, **kw)
-            pb.setJointMotorControlMultiDof(self.body, j, pb.POSITION_CONTROL,
-                                            targetPosition=[0, 0, 0, 1], targetVelocity=[0, 0, 0],
-                                            positionGain=0, velocityGain=1, force=[0, 0, 0], **kw)
         self.forces = [[f] * 3 if d == 4 else [f] for f, d in zip(MAX_FORCE, DOFS)]
         self.zero_vel = [[0.0] * 3 if d == 4 else [0.0] for d in DOFS]
+        self._motors_off()
         self.library = library or MotionLibrary([style_clip])
         self.cycle = self.library.duration(style_clip)
         # style reference: the clip's joint rotations at 240 points of its cycle
@@ -336,15 +351,45 @@ class HumanoidEnv:
         self.ref_angle = np.array([[r.joint_rot[k][0] for k in REVOLUTE] for r in ref]).tolist()  # (240, 4)
         self.trajectory = None
         self._product = np.zeros(28 * 13 + 13 * _M_COLS)        # _observation_parts' operands
+        # the stand skill: link masses (base first) and the standing state (all joints at zero,
+        # the lowest point of the body on the ground)
+        self._masses = np.array([pb.getDynamicsInfo(self.body, l, **kw)[0] for l in range(-1, 15)])
+        rest = [[0.0, 0.0, 0.0, 1.0] if d == 4 else [0.0] for d in DOFS]
+        pb.resetJointStatesMultiDof(self.body, JOINT_IDS, rest, self.zero_vel, **kw)
+        high = 2.0
+        pb.resetBasePositionAndOrientation(self.body, [0, high, 0], [0, 0, 0, 1], **kw)
+        low = min(pb.getAABB(self.body, l, **kw)[0][1] for l in range(-1, 15))
+        self.stand_state = State(np.array([0.0, high - low + 1e-3, 0.0]), np.array([0.0, 0.0, 0.0, 1.0]),
+                                 np.zeros(3), np.zeros(3), [np.array(r) for r in rest],
+                                 [np.zeros(len(v)) for v in self.zero_vel])
+        self.standing = False
 
     def close(self):
         self.pb.disconnect(self.cid)
 
+    def _motors_off(self):
+        """No default motors (and none left by the stand skill): only the PD targets move the joints."""
+        pb, kw = self.pb, {"physicsClientId": self.cid}
+        for j in JOINT_IDS:
+            pb.setJointMotorControl2(self.body, j, pb.POSITION_CONTROL, targetPosition=0,
+                                     positionGain=0, targetVelocity=0, force=0, **kw)
+            pb.setJointMotorControlMultiDof(self.body, j, pb.POSITION_CONTROL,
+                                            targetPosition=[0, 0, 0, 1], targetVelocity=[0, 0, 0],
+                                            positionGain=0, velocityGain=1, force=[0, 0, 0], **kw)
+
     # ------------------------------------------------------------ reset / state
     def reset(self, state, trajectory, fps=FPS):
         """Start from `state` and follow `trajectory` (T, 2) world positions at `fps`, point 0 =
-        now. Returns the observation."""
+        now (a path for the stand skill: start standing at the state's place, heading and root
+        velocity). Returns the observation."""
         pb, kw = self.pb, {"physicsClientId": self.cid}
+        was_standing, self.standing = self.standing, standing_path(trajectory, self.stand_radius)
+        if was_standing:
+            self._motors_off()
+        if self.standing:
+            v = yup_to_world(state.base_vel)
+            state = place(self.stand_state, yup_to_world(state.base_pos)[:2], heading_yup(state.base_orn),
+                          velocity=v[:2])
         pb.resetBasePositionAndOrientation(self.body, state.base_pos, state.base_orn, **kw)
         pb.resetBaseVelocity(self.body, state.base_vel, state.base_ang_vel, **kw)
         pb.resetJointStatesMultiDof(self.body, JOINT_IDS, [list(r) for r in state.joint_rot],
@@ -460,13 +505,16 @@ class HumanoidEnv:
         an angle per revolute one). Returns obs, reward, done, info. training=False (evaluation
         rollouts): no termination by distance and no reward (NaN)."""
         pb, kw = self.pb, {"physicsClientId": self.cid}
-        targets = pd_targets(action)
-        for _ in range(SUBSTEPS):
-            pb.setJointMotorControlMultiDofArray(self.body, JOINT_IDS, pb.STABLE_PD_CONTROL,
-                                                 targetPositions=targets, targetVelocities=self.zero_vel,
-                                                 forces=self.forces, positionGains=KP,
-                                                 velocityGains=KD, **kw)
-            pb.stepSimulation(**kw)
+        if self.standing:
+            targets = self._stand()
+        else:
+            targets = pd_targets(action)
+            for _ in range(SUBSTEPS):
+                pb.setJointMotorControlMultiDofArray(self.body, JOINT_IDS, pb.STABLE_PD_CONTROL,
+                                                     targetPositions=targets, targetVelocities=self.zero_vel,
+                                                     forces=self.forces, positionGains=KP,
+                                                     velocityGains=KD, **kw)
+                pb.stepSimulation(**kw)
         self.n += 1
         # all reads of the simulation first, then the arithmetic on them: ~5 us faster per step than
         # interleaved (each part finds its code in the caches)
@@ -479,6 +527,32 @@ class HumanoidEnv:
         reward, power = self._reward(d, targets, joints) if training else (math.nan, math.nan)
         done = fell or (training and d > self.reward_cfg.max_dist)
         return obs, reward, done, {"dist": d, "fell": fell, "power": power}
+
+    def _stand(self):
+        """One control step of the stand skill (module docstring); returns the last PD targets."""
+        pb, kw = self.pb, {"physicsClientId": self.cid}
+        ankles = PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")
+        targets = [[0.0, 0.0, 0.0, 1.0] if d == 4 else [0.0] for d in DOFS]
+        for _ in range(SUBSTEPS):
+            pos, orn = pb.getBasePositionAndOrientation(self.body, **kw)
+            vel, _ = pb.getBaseVelocity(self.body, **kw)
+            links = pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
+                                     computeForwardKinematics=1, **kw)
+            w = self._masses / self._masses.sum()
+            com = w[0] * np.array(pos) + w[1:] @ np.array([l[0] for l in links])          # (3,)
+            com_vel = w[0] * np.array(vel) + w[1:] @ np.array([l[6] for l in links])
+            ankle = (np.array(links[ankles[0]][4]) + np.array(links[ankles[1]][4])) / 2   # joint frames
+            h = heading_yup(orn)
+            forward = np.array([math.cos(h), 0.0, -math.sin(h)])                       # simulation frame
+            pitch = STAND_KC * ((com - ankle) @ forward - STAND_COM_AHEAD) + STAND_DC * (com_vel @ forward)
+            q = [0.0, 0.0, math.sin(pitch / 2), math.cos(pitch / 2)]                    # about the ankles' z
+            targets[JOINTS.index("right_ankle")] = targets[JOINTS.index("left_ankle")] = q
+            pb.setJointMotorControlMultiDofArray(self.body, JOINT_IDS, pb.POSITION_CONTROL,
+                                                 targetPositions=targets, targetVelocities=self.zero_vel,
+                                                 forces=self.forces, positionGains=[1.0] * len(JOINT_IDS),
+                                                 velocityGains=[1.0] * len(JOINT_IDS), **kw)
+            pb.stepSimulation(**kw)
+        return targets
 
     def _reward(self, d, targets, states):
         """PACER's reward, d = distance to the target, targets = this step's PD targets, states = the

@@ -1,9 +1,10 @@
 # Phase 10 (see checkpoints/README.md): the phase-8 policy (checkpoints/locomotion_v4.pt) shown the
-# path with an outer-loop lead across it as well (`lead_cross`, common/humanoid.py). The committed
-# checkpoints/locomotion.pt is phase 8's policy with lead 3.5 and lead_cross 1, not trained further
+# path with an outer-loop lead across it as well (`lead_cross`, common/humanoid.py).
+# checkpoints/locomotion_v5.pt is phase 8's policy with lead 3.5 and lead_cross 1, not trained further
 # (iterations 0 with init_from: the script writes the policy with this config), chosen on the
 # validation files among lead 2.5-3.5 x lead_cross 0-1.5:
-#   python train_locomotion.py --config configs/train_locomotion_phase10.yaml --out checkpoints/locomotion.pt
+#   python train_locomotion.py --config configs/train_locomotion_phase10.yaml
+# (phase 11, configs/train_locomotion_phase11.yaml, adds the stand skill to it)
 # Tried and not kept: PPO on with the cross lead (the settings below with --iterations 2000, from
 # init_from = policy, critic and normalisers, fresh optimisers; one worker each, side by side):
 #   A  ... --out out/phase10_a.pt --iterations 2000 --lead 3.0 --lead-cross 1.0   (stopped after 1034)
@@ -11,7 +12,7 @@
 # validation mean of the three 0.627 / 0.612 / 0.598 / 0.598 for A at 250 / 500 / 750 / 1000
 # iterations, 0.606 / 0.610 for B at 250 / 500, against 0.627 for A's setting untrained: the
 # training kept it up more often but followed fewer paths.
-out: checkpoints/locomotion.pt
+out: checkpoints/locomotion_v5.pt
 init_from: checkpoints/locomotion_v4.pt
 iterations: 0
 lead: 3.5

@@ -8,7 +8,7 @@ import torch
 
 import evaluate
 import train_locomotion
-from common.humanoid import (STATE_SIZE, TASK_SIZE, HumanoidEnv, InitialStates, MotionLibrary,
+from common.humanoid import (JOINT_IDS, STATE_SIZE, TASK_SIZE, HumanoidEnv, InitialStates, MotionLibrary,
                              heading_yup, place, qmul, qrot, qyaw_yup)
 from common.io import DataError, atomic_save_npz
 from common.policy import LocomotionPolicy, load_policy
@@ -173,6 +173,42 @@ def test_velocity_reward_prefers_the_path_the_humanoid_moves_along(lib):
         rewards.append(env.step(action)[1])
     env.close()
     assert 0 < rewards[1] < rewards[0] <= 1
+
+
+def test_stand_skill_holds_still_on_standing_paths_and_leaves_walks_alone(env, lib, pretrained):
+    """With stand_radius r, a path whose mean distance from its start is <= r starts standing (all
+    joints at zero) and is held up by the stand skill for 4.8 s near its start, whatever the actions;
+    a moving path is the walk's as before, also right after a standing episode (no motor left on)."""
+    from common.humanoid import standing_path
+    assert standing_path(np.zeros((13, 2)), 0.4) and not standing_path(np.zeros((13, 2)), 0.0)
+    moving = np.outer(np.arange(13) * 0.4, [1.0, 0.0])
+    assert not standing_path(moving, 0.4)
+    stand = HumanoidEnv(library=lib, stand_radius=0.4)
+    walk_state = place(lib.state("humanoid3d_walk.txt", 0.5), [1.0, 2.0], 0.7, velocity=[0.1, 0.05])
+    still = np.full((13, 2), [1.0, 2.0])
+    rng = np.random.default_rng(0)
+    for _ in range(2):
+        stand.reset(walk_state, still)
+        assert stand.standing
+        joints = stand.pb.getJointStatesMultiDof(stand.body, JOINT_IDS, physicsClientId=stand.cid)
+        assert all(np.allclose(j[0], [0, 0, 0, 1] if len(j[0]) == 4 else 0) for j in joints)
+        assert heading_yup(stand.root()[1]) == pytest.approx(0.7, abs=1e-6)
+        for _ in range(144):
+            _, _, _, info = stand.step(rng.normal(size=36), training=False)     # actions are ignored
+            assert not info["fell"]
+        assert info["dist"] < 0.15
+    # a walk after a standing episode equals the walk of an environment that never stood
+    paths = []
+    for e in (stand, env):
+        obs = e.reset(walk_state, moving + [1.0, 2.0])
+        assert not e.standing
+        for _ in range(20):
+            with torch.no_grad():
+                a, _, _ = pretrained.act(torch.from_numpy(obs)[None], deterministic=True)
+            obs, _, _, _ = e.step(a[0].numpy().astype(np.float64), training=False)
+        paths.append(obs)
+    stand.close()
+    assert np.allclose(paths[0], paths[1], atol=1e-6)
 
 
 def test_pretrained_walk_replays(env, lib, pretrained):
