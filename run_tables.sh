@@ -11,7 +11,8 @@
 #                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
 #                                 out/tables/eth_ucy_emloco_x_<scene>, results/eth_ucy_*_x_<scene>.md;
-#                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py)
+#                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py);
+#                                 EXTRA_ALPHA= (empty): no alpha = $ALPHA runs beside the chosen alpha
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
 #   bash run_tables.sh eth_ucy_ensemble   experiment: zara1 / hotel EmLoco predictors trained against a
 #                                 mean of five LocoVals (seeds 0-4; after eth_ucy_emloco; ~1 h)
@@ -41,6 +42,7 @@ SCENES=${SCENES:-zara1 hotel}           # eth_ucy_emloco / eth_ucy_ensemble: the
 LOCOVALS=${LOCOVALS:-checkpoints}       # eth_ucy_zero_shot / _emloco: the folder of the traj_vel LocoVal to train against ...
 TAG=${TAG:-}                            # ... and a suffix of its run folders and results files (an experiment)
 MIN_SPEED=${MIN_SPEED:-0}               # eth_ucy_emloco: train_htp.py --emloco-min-speed (0 = the seed's loss)
+EXTRA_ALPHA=${EXTRA_ALPHA-$ALPHA}       # eth_ucy_emloco: the alpha also run at 3 seeds beside the chosen one (empty: none)
 mkdir -p out/tables results
 
 demo() {
@@ -160,16 +162,18 @@ eth_ucy_emloco() {
     for scene in $SCENES; do
         local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen
         # alpha chosen on the validation split: seed 0 of each alpha (results/eth_ucy_alpha_<scene>.md),
-        # the alpha > 0 of lowest validation minADE, then 3 seeds of alpha = 0, it and $ALPHA
+        # the alpha > 0 of lowest validation minADE, then 3 seeds of alpha = 0, it and $EXTRA_ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0, 0.03, 0.1, 0.3, $ALPHA]" --seeds "[0]" \
+            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0, 0.03, 0.1, 0.3${EXTRA_ALPHA:+, $EXTRA_ALPHA}]" --seeds "[0]" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "results/eth_ucy_alpha${TAG}_$scene.md"
         chosen=$($PY -c 'import json, sys; runs = [r for r in json.load(open(sys.argv[1]))["runs"] if r["alpha"] > 0]
 print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
         echo "run_tables: $scene: alpha = $chosen chosen on validation"
         local alphas="0, $chosen" runs=("alpha = 0:$dir/alpha0" "alpha = $chosen (chosen on validation):$dir/alpha$chosen")
-        if [ "$chosen" != "$ALPHA" ]; then alphas="$alphas, $ALPHA"; runs+=("alpha = $ALPHA:$dir/alpha$ALPHA"); fi
+        if [ -n "$EXTRA_ALPHA" ] && [ "$chosen" != "$EXTRA_ALPHA" ]; then
+            alphas="$alphas, $EXTRA_ALPHA"; runs+=("alpha = $EXTRA_ALPHA:$dir/alpha$EXTRA_ALPHA")
+        fi
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[$alphas]" --seeds "[0, 1, 2]" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
