@@ -280,12 +280,6 @@ class InitialStates:
 
 
 # ---------------------------------------------------------------- actions
-def standing_path(traj, radius):
-    """Whether a path (T, 2) is one for the stand skill: its mean distance from its start <= radius."""
-    traj = np.asarray(traj, float)
-    return radius > 0 and float(np.linalg.norm(traj - traj[0], axis=-1).mean()) <= radius
-
-
 def pd_targets(action):
     """DeepMimic's action (36,) -> PD targets for setJointMotorControlMultiDofArray, a list per
     joint: a quaternion (x y z w) per spherical joint from its (angle, axis), an angle per revolute
@@ -313,6 +307,12 @@ class RewardConfig:
     w_power: float = 2e-4
     w_vel: float = 0.0             # optional (not PACER's): + w_vel exp(-2 |v_root - v_path|^2)
     max_dist: float = 2.0          # training: terminate when the root is this far from the target
+
+
+def standing_path(traj, radius):
+    """Whether a path (T, 2) is one for the stand skill: its mean distance from its start <= radius."""
+    traj = np.asarray(traj, float)
+    return radius > 0 and float(np.linalg.norm(traj - traj[0], axis=-1).mean()) <= radius
 
 
 class HumanoidEnv:
