@@ -93,6 +93,10 @@ _OBS_AT = np.r_[[_M_COLS * i + j for i in range(15) for j in range(7)],
                 [_M_COLS * i + j for i in range(15) for j in range(7, 13)],
                 [_M_COLS * (15 + i) + j for i in range(13) for j in (13, 14)]]
 FEET = {PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")}
+# the stand skill: its pose (every joint at zero, as PD targets) and the ankles it pitches
+REST_TARGETS = [[0.0, 0.0, 0.0, 1.0] if d == 4 else [0.0] for d in DOFS]
+_ANKLE_LINKS = [PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")]
+_ANKLE_JOINTS = [JOINTS.index("right_ankle"), JOINTS.index("left_ankle")]
 SIM_HZ, CONTROL_HZ = 240, 30
 SUBSTEPS = SIM_HZ // CONTROL_HZ
 TASK_POINTS, TASK_DT = POINTS, 1.0 / FPS       # the case-file horizon: 13 points 0.4 s apart
@@ -351,16 +355,16 @@ class HumanoidEnv:
         self.ref_angle = np.array([[r.joint_rot[k][0] for k in REVOLUTE] for r in ref]).tolist()  # (240, 4)
         self.trajectory = None
         self._product = np.zeros(28 * 13 + 13 * _M_COLS)        # _observation_parts' operands
-        # the stand skill: link masses (base first) and the standing state (all joints at zero,
-        # the lowest point of the body on the ground)
-        self._masses = np.array([pb.getDynamicsInfo(self.body, l, **kw)[0] for l in range(-1, 15)])
-        rest = [[0.0, 0.0, 0.0, 1.0] if d == 4 else [0.0] for d in DOFS]
-        pb.resetJointStatesMultiDof(self.body, JOINT_IDS, rest, self.zero_vel, **kw)
+        # the stand skill: each link's share of the mass (base first) and the standing state (all
+        # joints at zero, the lowest point of the body on the ground)
+        masses = np.array([pb.getDynamicsInfo(self.body, l, **kw)[0] for l in range(-1, 15)])
+        self._mass_share = masses / masses.sum()
+        pb.resetJointStatesMultiDof(self.body, JOINT_IDS, REST_TARGETS, self.zero_vel, **kw)
         high = 2.0
         pb.resetBasePositionAndOrientation(self.body, [0, high, 0], [0, 0, 0, 1], **kw)
         low = min(pb.getAABB(self.body, l, **kw)[0][1] for l in range(-1, 15))
         self.stand_state = State(np.array([0.0, high - low + 1e-3, 0.0]), np.array([0.0, 0.0, 0.0, 1.0]),
-                                 np.zeros(3), np.zeros(3), [np.array(r) for r in rest],
+                                 np.zeros(3), np.zeros(3), [np.array(r) for r in REST_TARGETS],
                                  [np.zeros(len(v)) for v in self.zero_vel])
         self.standing = False
 
@@ -531,22 +535,22 @@ class HumanoidEnv:
     def _stand(self):
         """One control step of the stand skill (module docstring); returns the last PD targets."""
         pb, kw = self.pb, {"physicsClientId": self.cid}
-        ankles = PB_LINKS.index("right_ankle"), PB_LINKS.index("left_ankle")
-        targets = [[0.0, 0.0, 0.0, 1.0] if d == 4 else [0.0] for d in DOFS]
+        w = self._mass_share
+        targets = list(REST_TARGETS)
         for _ in range(SUBSTEPS):
             pos, orn = pb.getBasePositionAndOrientation(self.body, **kw)
             vel, _ = pb.getBaseVelocity(self.body, **kw)
             links = pb.getLinkStates(self.body, _ALL_LINKS, computeLinkVelocity=1,
                                      computeForwardKinematics=1, **kw)
-            w = self._masses / self._masses.sum()
             com = w[0] * np.array(pos) + w[1:] @ np.array([l[0] for l in links])          # (3,)
             com_vel = w[0] * np.array(vel) + w[1:] @ np.array([l[6] for l in links])
-            ankle = (np.array(links[ankles[0]][4]) + np.array(links[ankles[1]][4])) / 2   # joint frames
+            ankle = np.mean([links[k][4] for k in _ANKLE_LINKS], axis=0)   # between the ankle joints
             h = heading_yup(orn)
             forward = np.array([math.cos(h), 0.0, -math.sin(h)])                       # simulation frame
             pitch = STAND_KC * ((com - ankle) @ forward - STAND_COM_AHEAD) + STAND_DC * (com_vel @ forward)
             q = [0.0, 0.0, math.sin(pitch / 2), math.cos(pitch / 2)]                    # about the ankles' z
-            targets[JOINTS.index("right_ankle")] = targets[JOINTS.index("left_ankle")] = q
+            for j in _ANKLE_JOINTS:
+                targets[j] = q
             pb.setJointMotorControlMultiDofArray(self.body, JOINT_IDS, pb.POSITION_CONTROL,
                                                  targetPositions=targets, targetVelocities=self.zero_vel,
                                                  forces=self.forces, positionGains=[1.0] * len(JOINT_IDS),
