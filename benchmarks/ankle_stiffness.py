@@ -14,17 +14,9 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-from common.humanoid import DOFS, JOINT_IDS, JOINTS, KD, KP, SIM_HZ, HumanoidEnv, pd_targets  # noqa: E402
+from common.humanoid import JOINT_IDS, JOINTS, KD, KP, REST_TARGETS, SIM_HZ, HumanoidEnv  # noqa: E402
 
 ANKLE = JOINTS.index("right_ankle")
-
-
-def rest_state(env, height=2.0):
-    s = env.library.state("humanoid3d_walk.txt", 0.0)
-    return dataclasses.replace(s, base_pos=np.array([0, height, 0]), base_orn=np.array([0, 0, 0, 1.0]),
-                               base_vel=np.zeros(3), base_ang_vel=np.zeros(3),
-                               joint_rot=[np.array([0, 0, 0, 1.0]) if d == 4 else np.zeros(1) for d in DOFS],
-                               joint_vel=[np.zeros(3) if d == 4 else np.zeros(1) for d in DOFS])
 
 
 def bend(env, state, torque, seconds, kp_scale=1.0, kd_scale=1.0):
@@ -33,7 +25,7 @@ def bend(env, state, torque, seconds, kp_scale=1.0, kd_scale=1.0):
     env.reset(state, np.zeros((13, 2)))
     kp = [p * (kp_scale if k == ANKLE else 1) for k, p in enumerate(KP)]
     kd = [d * (kd_scale if k == ANKLE else 1) for k, d in enumerate(KD)]
-    targets = pd_targets(np.zeros(sum(DOFS)))                     # every joint at its rest angle
+    targets = REST_TARGETS                                        # every joint at its rest angle
     foot = JOINT_IDS[ANKLE]
     for _ in range(int(seconds * SIM_HZ)):
         pb.setJointMotorControlMultiDofArray(env.body, JOINT_IDS, pb.STABLE_PD_CONTROL, targetPositions=targets,
@@ -52,7 +44,7 @@ def main():
     args = ap.parse_args()
     env = HumanoidEnv()
     pb, kw = env.pb, {"physicsClientId": env.cid}
-    state = rest_state(env)
+    state = dataclasses.replace(env.stand_state, base_pos=np.array([0.0, 2.0, 0.0]))   # rest pose, in the air
     env.reset(state, np.zeros((13, 2)))
     pb.createConstraint(env.body, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], list(state.base_pos), **kw)
     mass, _, inertia, com = pb.getDynamicsInfo(env.body, JOINT_IDS[ANKLE], **kw)[:4]

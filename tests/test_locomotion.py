@@ -9,7 +9,7 @@ import torch
 import evaluate
 import train_locomotion
 from common.humanoid import (JOINT_IDS, STATE_SIZE, TASK_SIZE, HumanoidEnv, InitialStates, MotionLibrary,
-                             heading_yup, place, qmul, qrot, qyaw_yup)
+                             heading_yup, place, qmul, qrot, qyaw_yup, standing_path)
 from common.io import DataError, atomic_save_npz
 from common.policy import LocomotionPolicy, load_policy
 
@@ -179,7 +179,6 @@ def test_stand_skill_holds_still_on_standing_paths_and_leaves_walks_alone(env, l
     """With stand_radius r, a path whose mean distance from its start is <= r starts standing (all
     joints at zero) and is held up by the stand skill for 4.8 s near its start, whatever the actions;
     a moving path is the walk's as before, also right after a standing episode (no motor left on)."""
-    from common.humanoid import standing_path
     assert standing_path(np.zeros((13, 2)), 0.4) and not standing_path(np.zeros((13, 2)), 0.0)
     moving = np.outer(np.arange(13) * 0.4, [1.0, 0.0])
     assert not standing_path(moving, 0.4)
