@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The README's result tables, each from its own command (outputs in out/tables/, tables in results/).
-#   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20), 3 seeds
+#   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
 #   bash run_tables.sh demo_ablations   meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
 #   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
 #                                 against the committed, the jagged-path and the hard-negative LocoVal:
-#                                 head speed and motion-primitive chi-square (needs `demo` first; ~1 h)
+#                                 head speed and motion-primitive chi-square (needs `demo` first; ~1.5 h for ROUNDS=2)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
 #                                 leave-one-out split (alpha = 0); LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
@@ -50,7 +50,7 @@ demo() {
     $PY train_htp.py --config configs/htp_demo.yaml --alphas "[0, 0.1, $ALPHA]" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k1 --resume true
     cp out/tables/demo_k1/table.md results/demo_alpha.md
-    $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
+    $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[0, 0.1, $ALPHA]" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k20 --resume true
     cp out/tables/demo_k20/table.md results/demo_k20.md
 }

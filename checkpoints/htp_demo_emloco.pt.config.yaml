@@ -8,6 +8,7 @@ use_pose: true
 heads: 20
 loss: min
 alpha: 1.0
+emloco_min_speed: 0.0
 locoval: checkpoints/locoval_traj_vel_pose.pt
 lambda_: 0.8
 d_model: 64

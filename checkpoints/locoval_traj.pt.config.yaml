@@ -1,6 +1,6 @@
 policy: checkpoints/locomotion.pt
-cache: out/locoval_pairs.npz
-out_dir: checkpoints
+cache: out/locoval_pairs_v6.npz
+out_dir: out/locoval_v6
 variants:
 - traj
 - traj_vel

@@ -1,6 +1,6 @@
 policy: checkpoints/locomotion.pt
-cache: out/locoval_pairs.npz
-out_dir: checkpoints
+cache: out/locoval_pairs_v6.npz
+out_dir: out/locoval_v6
 variants:
 - traj
 - traj_vel
@@ -21,6 +21,7 @@ workers: 0
 hidden:
 - 256
 - 256
+ensemble: 1
 lr: 0.001
 weight_decay: 0.0001
 epochs: 150

@@ -31,7 +31,8 @@ names:
 - zara2
 - zara2
 title: "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered\
-  \ zero-shot by the traj_vel LocoVal; mean \xB1 std over seeds 0 1 2"
+  \ zero-shot by the traj_vel LocoVal (checkpoints); mean \xB1 std over seeds 0 1\
+  \ 2"
 row_label: scene
 kind: filter
 mean: true

@@ -1,0 +1,40 @@
+metrics:
+- out/tables/eth_ucy/eth/seed0/metrics_v2.json
+- out/tables/eth_ucy/eth/seed1/metrics_v2.json
+- out/tables/eth_ucy/eth/seed2/metrics_v2.json
+- out/tables/eth_ucy/hotel/seed0/metrics_v2.json
+- out/tables/eth_ucy/hotel/seed1/metrics_v2.json
+- out/tables/eth_ucy/hotel/seed2/metrics_v2.json
+- out/tables/eth_ucy/univ/seed0/metrics_v2.json
+- out/tables/eth_ucy/univ/seed1/metrics_v2.json
+- out/tables/eth_ucy/univ/seed2/metrics_v2.json
+- out/tables/eth_ucy/zara1/seed0/metrics_v2.json
+- out/tables/eth_ucy/zara1/seed1/metrics_v2.json
+- out/tables/eth_ucy/zara1/seed2/metrics_v2.json
+- out/tables/eth_ucy/zara2/seed0/metrics_v2.json
+- out/tables/eth_ucy/zara2/seed1/metrics_v2.json
+- out/tables/eth_ucy/zara2/seed2/metrics_v2.json
+names:
+- eth
+- eth
+- eth
+- hotel
+- hotel
+- hotel
+- univ
+- univ
+- univ
+- zara1
+- zara1
+- zara1
+- zara2
+- zara2
+- zara2
+title: "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered\
+  \ zero-shot by the traj_vel LocoVal (checkpoints/locoval_v2); mean \xB1 std over\
+  \ seeds 0 1 2"
+row_label: scene
+kind: filter
+mean: true
+out: results/eth_ucy_zero_shot_v2.md
+seed: 0
