@@ -210,7 +210,7 @@ cmu() {
     # one clip held out for test, one for validation; the others train (only 07_01, 08_09 and one
     # window of 35_17 are long enough for a 1.4 s window; the 16_41 and 09_01 clips are not)
     $PY convert_poses.py --input "$CMU_MOCAP" --scene-splits "[16_27=test, 02_03=val]" --out out/cmu_poses.npz
-    $PY train_htp.py --config configs/htp_cmu.yaml --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu --resume true
+    $PY train_htp.py --config configs/htp_cmu.yaml --alphas "[0, 0.1, $ALPHA]" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu --resume true
     cp out/tables/cmu/table.md results/cmu_mocap.md
 }
 
