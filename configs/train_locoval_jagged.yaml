@@ -8,6 +8,5 @@ eth_ucy: ../shared/data/eth_ucy
 p_jagged: 0.2
 cache: out/locoval_pairs_jagged.npz
 out_dir: out/locoval_jagged
-# labelled by the committed humanoid, as the committed LocoVals (the demo_exploit table in README.md
-# was measured with locomotion_v2.pt here, before the committed LocoVals were relabelled by phase 11)
+# labelled by the committed humanoid, as the committed LocoVals (locomotion_v2.pt until 2026-12-15)
 policy: checkpoints/locomotion.pt

@@ -1,7 +1,6 @@
 # The previous committed LocoVals, kept in checkpoints/locoval_v2/ (checkpoints/README.md): labelled
 # by rollouts of checkpoints/locomotion_v2.pt (sha256 a49eca257285da6c...; the committed humanoid
-# until phase 7). The demo_exploit table and the experiments of README "Results" that name them were
-# measured against these.
+# until phase 7). The experiments of README "Results" that name them were measured against these.
 #   python train_locoval.py --config configs/train_locoval_v2.yaml
 policy: checkpoints/locomotion_v2.pt
 cache: out/locoval_pairs_v2.npz
