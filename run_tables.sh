@@ -43,14 +43,15 @@ LOCOVALS=${LOCOVALS:-checkpoints}       # eth_ucy_zero_shot / _emloco: the folde
 TAG=${TAG:-}                            # ... and a suffix of its run folders and results files (an experiment)
 MIN_SPEED=${MIN_SPEED:-0}               # eth_ucy_emloco: train_htp.py --emloco-min-speed (0 = the seed's loss)
 EXTRA_ALPHA=${EXTRA_ALPHA-$ALPHA}       # eth_ucy_emloco: the alpha also run at 3 seeds beside the chosen one (empty: none)
+SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
 mkdir -p out/tables results
 
 demo() {
     [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
-    $PY train_htp.py --config configs/htp_demo.yaml --alphas "[0, 0.1, $ALPHA]" --seeds "[0, 1, 2]" \
+    $PY train_htp.py --config configs/htp_demo.yaml --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k1 --resume true
     cp out/tables/demo_k1/table.md results/demo_alpha.md
-    $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "[0, 0.1, $ALPHA]" --seeds "[0, 1, 2]" \
+    $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k20 --resume true
     cp out/tables/demo_k20/table.md results/demo_k20.md
 }
@@ -210,7 +211,7 @@ cmu() {
     # one clip held out for test, one for validation; the others train (only 07_01, 08_09 and one
     # window of 35_17 are long enough for a 1.4 s window; the 16_41 and 09_01 clips are not)
     $PY convert_poses.py --input "$CMU_MOCAP" --scene-splits "[16_27=test, 02_03=val]" --out out/cmu_poses.npz
-    $PY train_htp.py --config configs/htp_cmu.yaml --alphas "[0, 0.1, $ALPHA]" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu --resume true
+    $PY train_htp.py --config configs/htp_cmu.yaml --alphas "$SWEEP" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu --resume true
     cp out/tables/cmu/table.md results/cmu_mocap.md
 }
 
