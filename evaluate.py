@@ -170,10 +170,10 @@ _worker = {}
 
 def policy_env(ck, states):
     """The environment a locomotion checkpoint `ck` is rolled out in (its outer-loop leads, its stand
-    skill's radius)."""
+    skill's radius, its phase clock)."""
     cfg = ck.get("config", {})
     return HumanoidEnv(library=states.lib, lead=cfg.get("lead", 0.0), lead_cross=cfg.get("lead_cross", 0.0),
-                       stand_radius=cfg.get("stand_radius", 0.0))
+                       stand_radius=cfg.get("stand_radius", 0.0), phase_speed=cfg.get("phase_speed", 0.0))
 
 
 def _init_worker(checkpoint):

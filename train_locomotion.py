@@ -17,7 +17,9 @@ trajectories.py) whose start direction is the humanoid's heading +- `heading_noi
 [+ w_vel exp(-2 |v_root - v_path|^2), off by default]; `lead` > 0 shows the policy the path moved
 by lead (target now - root) along the path, `lead_cross` the same across it (off by default);
 `stand_radius` > 0 hands the paths that stay that close to their start to the stand skill in the
-rollouts of evaluate.py (training always runs the walk: the stand skill is a fixed controller).
+rollouts of evaluate.py (training always runs the walk: the stand skill is a fixed controller);
+`phase_speed` > 0 runs the phase clock (observation and style reference) faster on paths faster
+than the walk clip (off by default: DeepMimic's fixed clock).
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -87,6 +89,8 @@ class Config:
     lead: float = 0.0                # outer-loop lead of the task input (common/humanoid.py); saved in
                                      # the checkpoint, so evaluate.py rolls out with the same
     lead_cross: float = 0.0          # ... and its part across the path
+    phase_speed: float = 0.0         # exponent of the speed-set phase clock (common/humanoid.py; 0 =
+                                     # the clip's rate, DeepMimic's); saved, evaluate.py rolls out with it
     stand_radius: float = 0.0        # the stand skill (common/humanoid.py) takes the paths whose mean
                                      # distance from their start is <= this in evaluate.py's rollouts;
                                      # saved in the checkpoint, not used in training (nothing to learn)
@@ -245,7 +249,7 @@ def worker(conn, cfg, parent):
     states = InitialStates()
     env = HumanoidEnv(RewardConfig(w_traj=cfg.w_traj, w_style=cfg.w_style, w_power=cfg.w_power,
                                    w_vel=cfg.w_vel, max_dist=cfg.max_dist),
-                      library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross)
+                      library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross, phase_speed=cfg.phase_speed)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)
     paths, poses = load_sources(cfg)

@@ -19,6 +19,12 @@ along the path's direction of motion now, so a humanoid that lags sees the path 
 and `lead_cross` c: moved by c times the part across it, so one that drifts off sideways sees
 the path further over; neither where the path moves slower than LEAD_MIN_SPEED; 0 is the path as
 it is).
+Phase clock: DeepMimic's phase (observation and style reference) runs at the walk clip's rate, so
+the clip's cadence; with `phase_speed` e > 0 it runs faster where the path does,
+    rate(t) = clip((v_path(t) / v_clip) ** e, 1, PHASE_RATE_MAX),
+v_path the path's mean speed over the next PHASE_LOOKAHEAD s and v_clip the clip's root speed
+(~0.98 m/s): a humanoid on a fast path is asked for quicker steps, as people take them, rather than
+only for longer strides than the clip's. Never slower than the clip (the walk falls on a slowed clock).
 Reward (PACER's structure):
     r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
       [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
@@ -106,6 +112,8 @@ _TASK_STEPS = np.arange(TASK_POINTS) * round(TASK_DT * CONTROL_HZ)   # 0, 12, ..
 # phase-5 humanoid (locomotion_v2.pt) stayed up best from (chosen on validation paths: checkpoints/README.md)
 START_PHASE = 0.6875
 LEAD_MIN_SPEED = 0.3      # m/s: no lead where the path moves slower (standing: no direction to lead along)
+PHASE_RATE_MAX = 1.5      # the speed-set phase clock's fastest rate (x the clip's)
+PHASE_LOOKAHEAD = 0.5     # s: the path speed that sets it is its mean over this much ahead
 # the stand skill's balance law (module docstring; measured on standing starts, checkpoints/README.md)
 STAND_KC, STAND_DC = -5.0, -2.0   # rad per m of centre-of-mass offset, rad per m/s of its velocity
 STAND_COM_AHEAD = 0.045           # m: the centre of mass held over mid-foot (soles span -0.04..0.13 m)
@@ -321,13 +329,14 @@ def standing_path(traj, radius):
 
 class HumanoidEnv:
     def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None, lead=0.0,
-                 lead_cross=0.0, stand_radius=0.0):
+                 lead_cross=0.0, stand_radius=0.0, phase_speed=0.0):
         import pybullet as pb
         import pybullet_data
         self.pb = pb
         self.reward_cfg = reward or RewardConfig()
         self.lead, self.lead_cross = float(lead), float(lead_cross)
         self.stand_radius = float(stand_radius)
+        self.phase_speed = float(phase_speed)
         self.cid = pb.connect(pb.DIRECT)
         kw = {"physicsClientId": self.cid}
         pb.setAdditionalSearchPath(pybullet_data.getDataPath(), **kw)
@@ -349,6 +358,8 @@ class HumanoidEnv:
         self._motors_off()
         self.library = library or MotionLibrary([style_clip])
         self.cycle = self.library.duration(style_clip)
+        start, end = self.library.state(style_clip, 0.0), self.library.state(style_clip, self.cycle * 0.999)
+        self.clip_speed = float(np.hypot(*(end.base_pos - start.base_pos)[[0, 2]]) / (self.cycle * 0.999))
         # style reference: the clip's joint rotations at 240 points of its cycle
         ref = [self.library.state(style_clip, self.cycle * k / 240) for k in range(240)]
         self.ref_quat = np.array([[r.joint_rot[k] for k in SPHERICAL] for r in ref]).tolist()    # (240, 8, 4)
@@ -406,7 +417,15 @@ class HumanoidEnv:
         self._step_targets = self.target(np.arange(steps) / CONTROL_HZ)         # (steps, 2)
         self._step_targets_xz = [(x, -y) for x, y in self._step_targets.tolist()]  # simulation frame
         self.n = 0                                  # control steps since the reset
-        self.phase0 = state.phase
+        # the phase at every control step (module docstring: phase clock)
+        rate = np.ones(steps)
+        if self.phase_speed:
+            ahead = round(PHASE_LOOKAHEAD * CONTROL_HZ)
+            later = self._step_targets[np.minimum(np.arange(steps) + ahead, steps - 1)]
+            v_path = np.linalg.norm(later - self._step_targets, axis=1) / PHASE_LOOKAHEAD     # (steps,)
+            rate = np.clip((v_path / self.clip_speed) ** self.phase_speed, 1.0, PHASE_RATE_MAX)
+        clip_time = np.concatenate(([0.0], np.cumsum(rate))) / CONTROL_HZ        # (steps + 1,) s of the clip
+        self._phases = (state.phase + clip_time / self.cycle) % 1.0
         return self.observe()[0]
 
     def root(self):
@@ -431,7 +450,7 @@ class HumanoidEnv:
         return self.n / CONTROL_HZ
 
     def phase(self):
-        return (self.phase0 + self.t / self.cycle) % 1.0
+        return float(self._phases[min(self.n, len(self._phases) - 1)])
 
     def _observation_parts(self, pos, h, links):
         """(phase, root height) and, in the heading frame, per link position relative to the root and

@@ -141,6 +141,34 @@ def test_lead_moves_the_shown_path_along_it_but_not_the_measured_distance(env, l
         led.close()
 
 
+def test_speed_set_phase_clock_runs_faster_only_on_fast_paths(env, lib, pretrained):
+    """phase_speed 0 (and any exponent on a path at or below the clip's speed) advances the phase at
+    the clip's rate; on a path at 1.6 x the clip's speed exponent 1 runs it 1.5 x (the cap) and
+    exponent 0.5 sqrt(1.6) x."""
+    from common.humanoid import PHASE_RATE_MAX
+    state = place(lib.state("humanoid3d_walk.txt", 0.4), [0.0, 0.0], 0.7)
+    clocked = {e: HumanoidEnv(library=lib, phase_speed=e) for e in (0.5, 1.0)}
+    assert clocked[1.0].clip_speed == pytest.approx(0.98, abs=0.02)
+    steps = 15
+    for speed, rates in ((0.0, {0.5: 1.0, 1.0: 1.0}), (0.6, {0.5: 1.0, 1.0: 1.0}),
+                         (1.6, {0.5: np.sqrt(1.6), 1.0: PHASE_RATE_MAX})):
+        traj = np.outer(np.arange(13) / 2.5, [speed * env.clip_speed, 0.0])
+        for e, rate in rates.items():
+            for x in (env, clocked[e]):
+                x.reset(state, traj)
+                p0 = x.phase()
+                for _ in range(steps):
+                    with torch.no_grad():
+                        a, _, _ = pretrained.act(torch.from_numpy(x.observe()[0])[None], deterministic=True)
+                    x.step(a[0].numpy().astype(np.float64))
+            advance = lambda x: (x.phase() - state.phase) % 1.0                   # noqa: E731
+            assert advance(env) == pytest.approx(steps / 30 / env.cycle, rel=1e-6)
+            assert advance(clocked[e]) == pytest.approx(rate * steps / 30 / env.cycle, rel=1e-3)
+            assert p0 == pytest.approx(state.phase)
+    for x in clocked.values():
+        x.close()
+
+
 def test_case_starts_without_a_pose_use_the_start_phase(lib):
     states = InitialStates(lib)
     traj = np.outer(np.arange(13) / 2.5, [1.0, 0.0])
