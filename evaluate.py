@@ -176,12 +176,29 @@ def policy_env(ck, states):
                        stand_radius=cfg.get("stand_radius", 0.0), phase_speed=cfg.get("phase_speed", 0.0))
 
 
+def skills(policy, ck, states):
+    """[(slowest mean path speed it takes, policy, env)] of a checkpoint: the walk (with its stand
+    skill), then the fast skill when the checkpoint has one (train_locomotion.py `fast_from`)."""
+    from common.policy import frozen_policy
+    out = [(0.0, policy, policy_env(ck, states))]
+    if ck.get("fast") is not None:
+        out.append((ck["config"]["fast_speed"], frozen_policy(ck["fast"], "fast skill"), policy_env(ck["fast"], states)))
+    return out
+
+
+def skill_for(skill_list, traj):
+    """(env, policy) of the skill that takes path traj (13, 2): the fastest whose speed it reaches."""
+    v = mean_speed(traj)
+    _, policy, env = [s for s in skill_list if v >= s[0]][-1]
+    return env, policy
+
+
 def _init_worker(checkpoint):
     from common.policy import load_policy
     torch.set_num_threads(1)
-    _worker["policy"], ck = load_policy(checkpoint)
+    policy, ck = load_policy(checkpoint)
     _worker["states"] = InitialStates()
-    _worker["env"] = policy_env(ck, _worker["states"])
+    _worker["skills"] = skills(policy, ck, _worker["states"])
 
 
 def case_state(states, traj, vel, pose, i, seed, start_phase):
@@ -193,7 +210,7 @@ def case_state(states, traj, vel, pose, i, seed, start_phase):
 
 def _run_chunk(args):
     idx, traj, vel, pose, seed, start_phase = args
-    return [(int(i), rollout(_worker["env"], _worker["policy"],
+    return [(int(i), rollout(*skill_for(_worker["skills"], traj[i]),
                              case_state(_worker["states"], traj, vel, pose, i, seed, start_phase), traj[i]))
             for i in idx]
 
@@ -232,8 +249,9 @@ def film(cfg, path, frames=6):
     cases = check_cases(read_npz(cfg.cases), cfg.cases)
     i = cfg.film
     states = InitialStates()
-    env = policy_env(ck, states)
     traj = cases["trajectory"]
+    skill_list = skills(policy, ck, states)
+    env, policy = skill_for(skill_list, traj[i])
     state = case_state(states, traj, cases.get("velocity"), cases.get("pose"), i, cfg.seed, cfg.start_phase)
     shots, path_xy = [], []
     at = set(np.linspace(0, round(HORIZON * CONTROL_HZ) - 1, frames).astype(int))
@@ -248,7 +266,8 @@ def film(cfg, path, frames=6):
                                       physicsClientId=e.cid)[2]
             shots.append((k, np.reshape(img, (240, 240, 4))[..., :3]))
     r = rollout(env, policy, state, traj[i], record)
-    env.close()
+    for _, _, e in skill_list:
+        e.close()
     fig, axes = plt.subplots(1, len(shots) + 1, figsize=(2.6 * len(shots) + 4, 3.2),
                              gridspec_kw={"width_ratios": [1] * len(shots) + [1.6]})
     for ax, (k, img) in zip(axes, shots):

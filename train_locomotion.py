@@ -19,7 +19,9 @@ by lead (target now - root) along the path, `lead_cross` the same across it (off
 `stand_radius` > 0 hands the paths that stay that close to their start to the stand skill in the
 rollouts of evaluate.py (training always runs the walk: the stand skill is a fixed controller);
 `phase_speed` > 0 runs the phase clock (observation and style reference) faster on paths faster
-than the walk clip (off by default: DeepMimic's fixed clock).
+than the walk clip (off by default: DeepMimic's fixed clock); `fast_from` saves another checkpoint's
+policy in the output as its fast skill, which takes the paths of mean speed >= `fast_speed` in
+evaluate.py's rollouts (a walk fine-tuned on fast paths only; it no longer walks at 1 m/s).
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -91,6 +93,9 @@ class Config:
     lead_cross: float = 0.0          # ... and its part across the path
     phase_speed: float = 0.0         # exponent of the speed-set phase clock (common/humanoid.py; 0 =
                                      # the clip's rate, DeepMimic's); saved, evaluate.py rolls out with it
+    fast_from: str = ""              # the fast skill: this locomotion checkpoint's policy (with its own
+                                     # leads and phase clock) is saved in the output and takes the paths
+    fast_speed: float = 1.3          # ... whose mean speed is at least this [m/s] in evaluate.py's rollouts
     stand_radius: float = 0.0        # the stand skill (common/humanoid.py) takes the paths whose mean
                                      # distance from their start is <= this in evaluate.py's rollouts;
                                      # saved in the checkpoint, not used in training (nothing to learn)
@@ -434,6 +439,10 @@ def main(argv=None):
 def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall):
     slim = {"kind": "locomotion_policy", "policy": policy.state_dict(), "iteration": iteration,
             "samples": samples, "wall_s": wall, "config": dataclasses.asdict(cfg)}
+    if cfg.fast_from:             # the fast skill, as it is (not trained here)
+        fast = load_policy(cfg.fast_from)[1]
+        slim["fast"] = {k: fast[k] for k in ("policy", "config", "iteration", "samples", "wall_s")}
+        slim["fast"]["source"] = cfg.fast_from
     atomic_torch_save({**slim, "actor_opt": actor_opt.state_dict(),
                        "critic_opt": critic_opt.state_dict()}, cfg.out + ".resume.pt")
     atomic_torch_save(slim, cfg.out)

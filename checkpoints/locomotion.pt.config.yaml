@@ -18,7 +18,7 @@ noise_end: 0.005
 noise_anneal_iters: 200
 critic_warmup: 3
 warm_start: true
-init_from: checkpoints/locomotion_v5.pt
+init_from: checkpoints/locomotion_v6.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
 heading_noise_deg: 30.0
 init_clips:
@@ -42,6 +42,9 @@ w_vel: 0.3
 max_dist: 2.0
 lead: 3.5
 lead_cross: 1.0
+phase_speed: 0.0
+fast_from: checkpoints/locomotion_fast.pt
+fast_speed: 1.3
 stand_radius: 0.4
 speed_min: 0.0
 speed_max: 2.5

@@ -78,14 +78,22 @@ class LocomotionPolicy(nn.Module):
 
 
 def load_policy(path):
-    """A frozen policy from a train_locomotion.py checkpoint."""
+    """A frozen policy from a train_locomotion.py checkpoint, and the checkpoint (its 'fast' entry,
+    when it has one, is checked the same way)."""
     ck = load_torch(path)
     if not isinstance(ck, dict) or ck.get("kind") != "locomotion_policy":
         raise DataError(f"{path}: not a locomotion policy checkpoint (made by train_locomotion.py)")
+    policy = frozen_policy(ck, path)
+    if ck.get("fast") is not None:
+        frozen_policy(ck["fast"], f"{path} (fast skill)")
+    return policy, ck
+
+
+def frozen_policy(ck, name):
+    """The LocomotionPolicy of a checkpoint dict (or its 'fast' entry), eval mode, no gradients."""
     policy = LocomotionPolicy()
     try:
         policy.load_state_dict(ck["policy"])
-    except (RuntimeError, KeyError) as e:
-        raise DataError(f"{path}: policy weights do not fit ({e})") from None
-    policy.eval().requires_grad_(False)
-    return policy, ck
+    except (RuntimeError, KeyError, TypeError) as e:
+        raise DataError(f"{name}: policy weights do not fit ({e})") from None
+    return policy.eval().requires_grad_(False)

@@ -6,7 +6,7 @@ real_paths: [demo/demo_tracks.npz, ../shared/data/eth_ucy/zara1/train/crowds_zar
              ../shared/data/eth_ucy/zara1/train/uni_examples_train.txt]
 poses: out/demo_poses_filtered.npz
 eth_ucy: ../shared/data/eth_ucy
-policy: checkpoints/locomotion.pt           # the humanoid the committed LocoVals were labelled by
+policy: checkpoints/locomotion_v6.pt        # the humanoid the committed LocoVals were labelled by
 ensemble: 5
 variants: [traj_vel]
 out_dir: out/locoval_ensemble

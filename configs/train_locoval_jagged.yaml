@@ -8,5 +8,5 @@ eth_ucy: ../shared/data/eth_ucy
 p_jagged: 0.2
 cache: out/locoval_pairs_jagged.npz
 out_dir: out/locoval_jagged
-# labelled by the committed humanoid, as the committed LocoVals (locomotion_v2.pt until 2026-12-15)
-policy: checkpoints/locomotion.pt
+# labelled by the humanoid of the committed LocoVals (locomotion_v6.pt = phase 11; locomotion_v2.pt until 2026-12-15)
+policy: checkpoints/locomotion_v6.pt
