@@ -324,6 +324,10 @@ def main(argv=None):
         warm_start(policy, pretrained_prefix(cfg))
     if cfg.init_from:
         policy.load_state_dict(load_policy(cfg.init_from)[0].state_dict())
+    fast = None
+    if cfg.fast_from:                     # the fast skill, saved as it is with every checkpoint (not trained here)
+        src = load_policy(cfg.fast_from)[1]
+        fast = {**{k: src[k] for k in ("policy", "config", "iteration", "samples", "wall_s")}, "source": cfg.fast_from}
     actor_opt = torch.optim.Adam([{"params": policy.actor.parameters(), "lr": cfg.actor_lr},
                                   {"params": policy.task_in.parameters(), "lr": cfg.task_lr}])
     critic_opt = torch.optim.Adam(policy.critic.parameters(), lr=cfg.critic_lr)
@@ -423,7 +427,7 @@ def main(argv=None):
                 if new:
                     w.writeheader()
                 w.writerow(row)
-            save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall)
+            save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall, fast)
             bar.set_postfix(sps=f"{row['samples_per_s']:.0f}", err=f"{row['track_error_m']:.2f}",
                             fall=f"{row['fall_rate']:.2f}", rollout=f"{t_roll:.1f}s")
     finally:
@@ -432,17 +436,15 @@ def main(argv=None):
         for p in procs:
             p.join(timeout=10)
     if start >= cfg.iterations:            # nothing to train: still write <out> and <out>.resume.pt
-        save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0)
+        save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0, fast)
     return policy
 
 
-def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall):
+def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall, fast=None):
     slim = {"kind": "locomotion_policy", "policy": policy.state_dict(), "iteration": iteration,
             "samples": samples, "wall_s": wall, "config": dataclasses.asdict(cfg)}
-    if cfg.fast_from:             # the fast skill, as it is (not trained here)
-        fast = load_policy(cfg.fast_from)[1]
-        slim["fast"] = {k: fast[k] for k in ("policy", "config", "iteration", "samples", "wall_s")}
-        slim["fast"]["source"] = cfg.fast_from
+    if fast is not None:
+        slim["fast"] = fast
     atomic_torch_save({**slim, "actor_opt": actor_opt.state_dict(),
                        "critic_opt": critic_opt.state_dict()}, cfg.out + ".resume.pt")
     atomic_torch_save(slim, cfg.out)
