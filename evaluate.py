@@ -173,7 +173,8 @@ def policy_env(ck, states):
     skill's radius, its phase clock)."""
     cfg = ck.get("config", {})
     return HumanoidEnv(library=states.lib, lead=cfg.get("lead", 0.0), lead_cross=cfg.get("lead_cross", 0.0),
-                       stand_radius=cfg.get("stand_radius", 0.0), phase_speed=cfg.get("phase_speed", 0.0))
+                       stand_radius=cfg.get("stand_radius", 0.0), phase_speed=cfg.get("phase_speed", 0.0),
+                       phase_min=cfg.get("phase_min", 1.0))
 
 
 def skills(policy, ck, states):

@@ -19,9 +19,10 @@ by lead (target now - root) along the path, `lead_cross` the same across it (off
 `stand_radius` > 0 hands the paths that stay that close to their start to the stand skill in the
 rollouts of evaluate.py (training always runs the walk: the stand skill is a fixed controller);
 `phase_speed` > 0 runs the phase clock (observation and style reference) faster on paths faster
-than the walk clip (off by default: DeepMimic's fixed clock); `fast_from` saves another checkpoint's
-policy in the output as its fast skill, which takes the paths of mean speed >= `fast_speed` in
-evaluate.py's rollouts (a walk fine-tuned on fast paths only; it no longer walks at 1 m/s).
+than the walk clip (off by default: DeepMimic's fixed clock; `phase_min` < 1 also slower on slower
+paths); `fast_from` saves another checkpoint's policy in the output as its fast skill, which takes
+the paths of mean speed >= `fast_speed` in evaluate.py's rollouts (a walk fine-tuned on fast paths
+only; it no longer walks at 1 m/s).
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -93,6 +94,7 @@ class Config:
     lead_cross: float = 0.0          # ... and its part across the path
     phase_speed: float = 0.0         # exponent of the speed-set phase clock (common/humanoid.py; 0 =
                                      # the clip's rate, DeepMimic's); saved, evaluate.py rolls out with it
+    phase_min: float = 1.0           # ... its slowest rate (x the clip's; < 1: slower on slow paths)
     fast_from: str = ""              # the fast skill: this locomotion checkpoint's policy (with its own
                                      # leads and phase clock) is saved in the output and takes the paths
     fast_speed: float = 1.3          # ... whose mean speed is at least this [m/s] in evaluate.py's rollouts
@@ -254,7 +256,8 @@ def worker(conn, cfg, parent):
     states = InitialStates()
     env = HumanoidEnv(RewardConfig(w_traj=cfg.w_traj, w_style=cfg.w_style, w_power=cfg.w_power,
                                    w_vel=cfg.w_vel, max_dist=cfg.max_dist),
-                      library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross, phase_speed=cfg.phase_speed)
+                      library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross, phase_speed=cfg.phase_speed,
+                      phase_min=cfg.phase_min)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)
     paths, poses = load_sources(cfg)

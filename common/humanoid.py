@@ -21,10 +21,12 @@ the path further over; neither where the path moves slower than LEAD_MIN_SPEED; 
 it is).
 Phase clock: DeepMimic's phase (observation and style reference) runs at the walk clip's rate, so
 the clip's cadence; with `phase_speed` e > 0 it runs faster where the path does,
-    rate(t) = clip((v_path(t) / v_clip) ** e, 1, PHASE_RATE_MAX),
+    rate(t) = clip((v_path(t) / v_clip) ** e, phase_min, PHASE_RATE_MAX),
 v_path the path's mean speed over the next PHASE_LOOKAHEAD s and v_clip the clip's root speed
 (~0.98 m/s): a humanoid on a fast path is asked for quicker steps, as people take them, rather than
-only for longer strides than the clip's. Never slower than the clip (the walk falls on a slowed clock).
+only for longer strides than the clip's. `phase_min` (default 1: never slower than the clip, the
+walk falls on a slowed clock) below 1 lets it run slower on slow paths (phase 15 trained a slow
+walk so; it falls: checkpoints/README.md).
 Reward (PACER's structure):
     r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
       [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
@@ -329,14 +331,14 @@ def standing_path(traj, radius):
 
 class HumanoidEnv:
     def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None, lead=0.0,
-                 lead_cross=0.0, stand_radius=0.0, phase_speed=0.0):
+                 lead_cross=0.0, stand_radius=0.0, phase_speed=0.0, phase_min=1.0):
         import pybullet as pb
         import pybullet_data
         self.pb = pb
         self.reward_cfg = reward or RewardConfig()
         self.lead, self.lead_cross = float(lead), float(lead_cross)
         self.stand_radius = float(stand_radius)
-        self.phase_speed = float(phase_speed)
+        self.phase_speed, self.phase_min = float(phase_speed), float(phase_min)
         self.cid = pb.connect(pb.DIRECT)
         kw = {"physicsClientId": self.cid}
         pb.setAdditionalSearchPath(pybullet_data.getDataPath(), **kw)
@@ -423,7 +425,7 @@ class HumanoidEnv:
             ahead = round(PHASE_LOOKAHEAD * CONTROL_HZ)
             later = self._step_targets[np.minimum(np.arange(steps) + ahead, steps - 1)]
             v_path = np.linalg.norm(later - self._step_targets, axis=1) / PHASE_LOOKAHEAD     # (steps,)
-            rate = np.clip((v_path / self.clip_speed) ** self.phase_speed, 1.0, PHASE_RATE_MAX)
+            rate = np.clip((v_path / self.clip_speed) ** self.phase_speed, self.phase_min, PHASE_RATE_MAX)
         clip_time = np.concatenate(([0.0], np.cumsum(rate))) / CONTROL_HZ        # (steps + 1,) s of the clip
         self._phases = (state.phase + clip_time / self.cycle) % 1.0
         return self.observe()[0]

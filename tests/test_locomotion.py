@@ -141,17 +141,19 @@ def test_lead_moves_the_shown_path_along_it_but_not_the_measured_distance(env, l
         led.close()
 
 
-def test_speed_set_phase_clock_runs_faster_only_on_fast_paths(env, lib, pretrained):
+def test_speed_set_phase_clock_follows_the_path_speed_within_its_bounds(env, lib, pretrained):
     """phase_speed 0 (and any exponent on a path at or below the clip's speed) advances the phase at
     the clip's rate; on a path at 1.6 x the clip's speed exponent 1 runs it 1.5 x (the cap) and
-    exponent 0.5 sqrt(1.6) x."""
+    exponent 0.5 sqrt(1.6) x; with phase_min 0.5, exponent 1 runs it 0.6 x on a path at 0.6 x the
+    clip's speed and 0.5 x (the floor) on a standing path."""
     from common.humanoid import PHASE_RATE_MAX
     state = place(lib.state("humanoid3d_walk.txt", 0.4), [0.0, 0.0], 0.7)
-    clocked = {e: HumanoidEnv(library=lib, phase_speed=e) for e in (0.5, 1.0)}
-    assert clocked[1.0].clip_speed == pytest.approx(0.98, abs=0.02)
+    clocked = {(e, m): HumanoidEnv(library=lib, phase_speed=e, phase_min=m) for e, m in ((0.5, 1.0), (1.0, 1.0), (1.0, 0.5))}
+    assert clocked[1.0, 1.0].clip_speed == pytest.approx(0.98, abs=0.02)
     steps = 15
-    for speed, rates in ((0.0, {0.5: 1.0, 1.0: 1.0}), (0.6, {0.5: 1.0, 1.0: 1.0}),
-                         (1.6, {0.5: np.sqrt(1.6), 1.0: PHASE_RATE_MAX})):
+    for speed, rates in ((0.0, {(0.5, 1.0): 1.0, (1.0, 1.0): 1.0, (1.0, 0.5): 0.5}),
+                         (0.6, {(0.5, 1.0): 1.0, (1.0, 1.0): 1.0, (1.0, 0.5): 0.6}),
+                         (1.6, {(0.5, 1.0): np.sqrt(1.6), (1.0, 1.0): PHASE_RATE_MAX, (1.0, 0.5): PHASE_RATE_MAX})):
         traj = np.outer(np.arange(13) / 2.5, [speed * env.clip_speed, 0.0])
         for e, rate in rates.items():
             for x in (env, clocked[e]):
