@@ -178,10 +178,14 @@ def policy_env(ck, states):
 
 
 def skills(policy, ck, states):
-    """[(slowest mean path speed it takes, policy, env)] of a checkpoint: the walk (with its stand
-    skill), then the fast skill when the checkpoint has one (train_locomotion.py `fast_from`)."""
+    """[(slowest mean path speed it takes, policy, env)] of a checkpoint: the slow skill when the
+    checkpoint has one (train_locomotion.py `slow_from`), the walk (with its stand skill), then the
+    fast skill when it has one (`fast_from`)."""
     from common.policy import frozen_policy
-    out = [(0.0, policy, policy_env(ck, states))]
+    out = []
+    if ck.get("slow") is not None:
+        out.append((0.0, frozen_policy(ck["slow"], "slow skill"), policy_env(ck["slow"], states)))
+    out.append((ck["config"]["slow_below"] if out else 0.0, policy, policy_env(ck, states)))
     if ck.get("fast") is not None:
         out.append((ck["config"]["fast_speed"], frozen_policy(ck["fast"], "fast skill"), policy_env(ck["fast"], states)))
     return out

@@ -22,7 +22,8 @@ rollouts of evaluate.py (training always runs the walk: the stand skill is a fix
 than the walk clip (off by default: DeepMimic's fixed clock; `phase_min` < 1 also slower on slower
 paths); `fast_from` saves another checkpoint's policy in the output as its fast skill, which takes
 the paths of mean speed >= `fast_speed` in evaluate.py's rollouts (a walk fine-tuned on fast paths
-only; it no longer walks at 1 m/s).
+only; it no longer walks at 1 m/s), and `slow_from` one as its slow skill, which takes those of
+mean speed < `slow_below` (a walk fine-tuned on slow paths only).
 
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
@@ -98,6 +99,8 @@ class Config:
     fast_from: str = ""              # the fast skill: this locomotion checkpoint's policy (with its own
                                      # leads and phase clock) is saved in the output and takes the paths
     fast_speed: float = 1.3          # ... whose mean speed is at least this [m/s] in evaluate.py's rollouts
+    slow_from: str = ""              # the slow skill: likewise, takes the paths ...
+    slow_below: float = 0.6          # ... whose mean speed is below this [m/s]
     stand_radius: float = 0.0        # the stand skill (common/humanoid.py) takes the paths whose mean
                                      # distance from their start is <= this in evaluate.py's rollouts;
                                      # saved in the checkpoint, not used in training (nothing to learn)
@@ -327,10 +330,8 @@ def main(argv=None):
         warm_start(policy, pretrained_prefix(cfg))
     if cfg.init_from:
         policy.load_state_dict(load_policy(cfg.init_from)[0].state_dict())
-    fast = None
-    if cfg.fast_from:                     # the fast skill, saved as it is with every checkpoint (not trained here)
-        src = load_policy(cfg.fast_from)[1]
-        fast = {**{k: src[k] for k in ("policy", "config", "iteration", "samples", "wall_s")}, "source": cfg.fast_from}
+    # the fast and slow skills, saved as they are with every checkpoint (not trained here)
+    skills = {name: skill_entry(src) for name, src in (("fast", cfg.fast_from), ("slow", cfg.slow_from)) if src}
     actor_opt = torch.optim.Adam([{"params": policy.actor.parameters(), "lr": cfg.actor_lr},
                                   {"params": policy.task_in.parameters(), "lr": cfg.task_lr}])
     critic_opt = torch.optim.Adam(policy.critic.parameters(), lr=cfg.critic_lr)
@@ -430,7 +431,7 @@ def main(argv=None):
                 if new:
                     w.writeheader()
                 w.writerow(row)
-            save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall, fast)
+            save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall, skills)
             bar.set_postfix(sps=f"{row['samples_per_s']:.0f}", err=f"{row['track_error_m']:.2f}",
                             fall=f"{row['fall_rate']:.2f}", rollout=f"{t_roll:.1f}s")
     finally:
@@ -439,15 +440,20 @@ def main(argv=None):
         for p in procs:
             p.join(timeout=10)
     if start >= cfg.iterations:            # nothing to train: still write <out> and <out>.resume.pt
-        save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0, fast)
+        save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0, skills)
     return policy
 
 
-def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall, fast=None):
+def skill_entry(path):
+    """Another locomotion checkpoint's policy as a skill of this one: {policy, config, iteration,
+    samples, wall_s, source}."""
+    src = load_policy(path)[1]
+    return {**{k: src[k] for k in ("policy", "config", "iteration", "samples", "wall_s")}, "source": path}
+
+
+def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall, skills=None):
     slim = {"kind": "locomotion_policy", "policy": policy.state_dict(), "iteration": iteration,
-            "samples": samples, "wall_s": wall, "config": dataclasses.asdict(cfg)}
-    if fast is not None:
-        slim["fast"] = fast
+            "samples": samples, "wall_s": wall, "config": dataclasses.asdict(cfg), **(skills or {})}
     atomic_torch_save({**slim, "actor_opt": actor_opt.state_dict(),
                        "critic_opt": critic_opt.state_dict()}, cfg.out + ".resume.pt")
     atomic_torch_save(slim, cfg.out)

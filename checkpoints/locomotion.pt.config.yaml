@@ -43,8 +43,11 @@ max_dist: 2.0
 lead: 3.5
 lead_cross: 1.0
 phase_speed: 0.0
+phase_min: 1.0
 fast_from: checkpoints/locomotion_fast.pt
 fast_speed: 1.3
+slow_from: checkpoints/locomotion_slow.pt
+slow_below: 0.5
 stand_radius: 0.4
 speed_min: 0.0
 speed_max: 2.5

@@ -78,19 +78,20 @@ class LocomotionPolicy(nn.Module):
 
 
 def load_policy(path):
-    """A frozen policy from a train_locomotion.py checkpoint, and the checkpoint (its 'fast' entry,
-    when it has one, is checked the same way)."""
+    """A frozen policy from a train_locomotion.py checkpoint, and the checkpoint (its 'fast' and
+    'slow' skills, when it has them, are checked the same way)."""
     ck = load_torch(path)
     if not isinstance(ck, dict) or ck.get("kind") != "locomotion_policy":
         raise DataError(f"{path}: not a locomotion policy checkpoint (made by train_locomotion.py)")
     policy = frozen_policy(ck, path)
-    if ck.get("fast") is not None:
-        frozen_policy(ck["fast"], f"{path} (fast skill)")
+    for skill in ("fast", "slow"):
+        if ck.get(skill) is not None:
+            frozen_policy(ck[skill], f"{path} ({skill} skill)")
     return policy, ck
 
 
 def frozen_policy(ck, name):
-    """The LocomotionPolicy of a checkpoint dict (or its 'fast' entry), eval mode, no gradients."""
+    """The LocomotionPolicy of a checkpoint dict (or its 'fast' / 'slow' skill), eval mode, no gradients."""
     policy = LocomotionPolicy()
     try:
         policy.load_state_dict(ck["policy"])

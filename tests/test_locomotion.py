@@ -357,28 +357,34 @@ def test_init_from_starts_from_a_checkpoint(tmp_path):
     assert torch.equal(a.task_in.weight, b.task_in.weight)
 
 
-def test_fast_skill_is_saved_and_takes_the_fast_paths(tmp_path, lib):
-    """fast_from saves another checkpoint's policy and config as the fast skill; evaluate.py rolls a
-    path out with it when its mean speed reaches fast_speed, with the walk otherwise."""
-    fast, walk = str(tmp_path / "fast.pt"), str(tmp_path / "walk.pt")
+def test_fast_and_slow_skills_are_saved_and_take_their_paths(tmp_path, lib):
+    """fast_from / slow_from save other checkpoints' policies and configs as the fast / slow skills;
+    evaluate.py rolls a path out with the fast one when its mean speed reaches fast_speed, with the
+    slow one when it is below slow_below, with the walk otherwise."""
+    fast, slow, walk = str(tmp_path / "fast.pt"), str(tmp_path / "slow.pt"), str(tmp_path / "walk.pt")
     base = ["--workers", "1", "--steps-per-worker", "32", "--minibatch", "32", "--epochs", "1"]
-    train_locomotion.main(base + ["--out", fast, "--iterations", "1", "--critic-warmup", "0", "--actor-lr", "1e-3",
-                                  "--phase-speed", "1.0"])
-    train_locomotion.main(base + ["--out", walk, "--iterations", "0", "--fast-from", fast, "--fast-speed", "1.3"])
-    f, f_ck = load_policy(fast)
+    for out, seed, clock in ((fast, "0", "1.0"), (slow, "1", "0.5")):
+        train_locomotion.main(base + ["--out", out, "--iterations", "1", "--critic-warmup", "0", "--actor-lr", "1e-3",
+                                      "--seed", seed, "--phase-speed", "1.0", "--phase-min", clock])
+    train_locomotion.main(base + ["--out", walk, "--iterations", "0", "--fast-from", fast, "--fast-speed", "1.3",
+                                  "--slow-from", slow, "--slow-below", "0.5"])
+    f, s = load_policy(fast)[0], load_policy(slow)[0]
     w, ck = load_policy(walk)
     skills = evaluate.skills(w, ck, InitialStates(lib))
     line = lambda v: np.outer(np.arange(13) / 2.5, [v, 0.0])         # noqa: E731
-    for v, policy, clock in ((1.0, w, 0.0), (1.29, w, 0.0), (1.31, f, 1.0), (3.0, f, 1.0)):
+    for v, policy, clock in ((0.3, s, (1.0, 0.5)), (0.49, s, (1.0, 0.5)), (0.51, w, (0.0, 1.0)),
+                             (1.29, w, (0.0, 1.0)), (1.31, f, (1.0, 1.0)), (3.0, f, (1.0, 1.0))):
         env, p = evaluate.skill_for(skills, line(v))
-        assert env.phase_speed == clock
+        assert (env.phase_speed, env.phase_min) == clock
         assert all(torch.equal(x, y) for x, y in zip(p.state_dict().values(), policy.state_dict().values()))
-    assert not any(torch.equal(x, y) for x, y in zip(f.actor.parameters(), w.actor.parameters()))
+    for a, b in ((f, w), (s, w), (f, s)):
+        assert not any(torch.equal(x, y) for x, y in zip(a.actor.parameters(), b.actor.parameters()))
     for _, _, env in skills:
         env.close()
-    torch.save({**ck, "fast": {"policy": {}, "config": {}}}, str(tmp_path / "bad.pt"))
-    with pytest.raises(DataError, match="fast skill.*policy weights do not fit"):
-        load_policy(str(tmp_path / "bad.pt"))
+    for skill in ("fast", "slow"):
+        torch.save({**ck, skill: {"policy": {}, "config": {}}}, str(tmp_path / "bad.pt"))
+        with pytest.raises(DataError, match=f"{skill} skill.*policy weights do not fit"):
+            load_policy(str(tmp_path / "bad.pt"))
 
 
 def test_slow_episodes_start_and_stay_slow():
