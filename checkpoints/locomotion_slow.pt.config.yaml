@@ -1,6 +1,8 @@
-out: out/phase16_a.pt
+# the config of out/phase18_b.pt's first 300 iterations (this file = its iteration 300); init_from was
+# checkpoints/locomotion_slow.pt when it ran, the file now named locomotion_slow_v1.pt
+out: out/phase18_b.pt
 seed: 0
-iterations: 3000
+iterations: 300
 workers: 1
 steps_per_worker: 1024
 horizon: 4.8
@@ -10,15 +12,15 @@ clip: 0.2
 target_kl: 0.02
 epochs: 4
 minibatch: 256
-actor_lr: 5.0e-06
-task_lr: 1.0e-05
+actor_lr: 2.0e-06
+task_lr: 5.0e-06
 critic_lr: 0.001
 noise_start: 0.005
 noise_end: 0.005
 noise_anneal_iters: 200
 critic_warmup: 3
 warm_start: true
-init_from: checkpoints/locomotion_v6.pt
+init_from: checkpoints/locomotion_slow_v1.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
 heading_noise_deg: 30.0
 init_clips:
@@ -39,10 +41,12 @@ phase_speed: 0.0
 phase_min: 1.0
 fast_from: ''
 fast_speed: 1.3
+slow_from: ''
+slow_below: 0.6
 stand_radius: 0.4
 speed_min: 0.15
 speed_max: 0.6
-p_stop: 0.0
+p_stop: 0.15
 p_sharp: 0.0
 p_slow: 0.0
 slow_speed: 0.3
