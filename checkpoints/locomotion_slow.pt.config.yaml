@@ -1,8 +1,9 @@
-# the config of out/phase18_b.pt's first 300 iterations (this file = its iteration 300); init_from was
-# checkpoints/locomotion_slow.pt when it ran, the file now named locomotion_slow_v1.pt
+# the config of out/phase18_b.pt resumed to 600 iterations (this file = its iteration 400; the first 300
+# ran with iterations 300); init_from was checkpoints/locomotion_slow.pt when it ran, the file now named
+# locomotion_slow_v1.pt
 out: out/phase18_b.pt
 seed: 0
-iterations: 300
+iterations: 600
 workers: 1
 steps_per_worker: 1024
 horizon: 4.8
@@ -51,4 +52,4 @@ p_sharp: 0.0
 p_slow: 0.0
 slow_speed: 0.3
 p_case_start: 1.0
-resume: false
+resume: true
