@@ -100,7 +100,7 @@ class Config:
                                      # leads and phase clock) is saved in the output and takes the paths
     fast_speed: float = 1.3          # ... whose mean speed is at least this [m/s] in evaluate.py's rollouts
     slow_from: str = ""              # the slow skill: likewise, takes the paths ...
-    slow_below: float = 0.6          # ... whose mean speed is below this [m/s]
+    slow_below: float = 0.5          # ... whose mean speed is below this [m/s] (chosen on validation)
     stand_radius: float = 0.0        # the stand skill (common/humanoid.py) takes the paths whose mean
                                      # distance from their start is <= this in evaluate.py's rollouts;
                                      # saved in the checkpoint, not used in training (nothing to learn)

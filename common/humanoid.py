@@ -26,7 +26,7 @@ v_path the path's mean speed over the next PHASE_LOOKAHEAD s and v_clip the clip
 (~0.98 m/s): a humanoid on a fast path is asked for quicker steps, as people take them, rather than
 only for longer strides than the clip's. `phase_min` (default 1: never slower than the clip, the
 walk falls on a slowed clock) below 1 lets it run slower on slow paths (phase 15 trained a slow
-walk so; it falls: checkpoints/README.md).
+walk so and it fell; the committed slow skill walks on the clip's clock: checkpoints/README.md).
 Reward (PACER's structure):
     r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
       [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
