@@ -96,10 +96,12 @@ def build_cases(cfg):
         from common.windows import build_windows
         parts = []
         if cfg.source == "eth_ucy":
+            seen = set()     # train / val folders of the leave-one-out splits repeat the other scenes' files
             for scene in cfg.scenes:
                 folder = os.path.join(cfg.data, scene, cfg.split)
                 w = build_windows(read_eth_ucy(folder, cfg.split), 8, 12, FPS, path=folder)
-                keep = np.arange(len(w["obs"]))
+                keep = np.flatnonzero(~np.isin(w["scene"], list(seen)))
+                seen.update(np.unique(w["scene"]).tolist())
                 if cfg.max_per_scene and len(keep) > cfg.max_per_scene:
                     keep = np.sort(rng.choice(keep, cfg.max_per_scene, replace=False))
                 parts.append({k: w[k][keep] for k in ("obs", "pred", "scene")})

@@ -111,6 +111,9 @@ class Config:
     p_slow: float = 0.0              # episodes that start slow and stay slow (standing, shuffling)
     slow_speed: float = 0.3          # ... their speeds are uniform in [0, slow_speed] m/s
     p_case_start: float = 0.0        # h0 = evaluate.py's start of a case without a pose (START_PHASE)
+    p_v0_free: float = 0.0           # episodes whose v_root0 is not tau_f's first step: a speed uniform in
+    v0_free_max: float = 1.2         # [0, v0_free_max] m/s along the start heading (a real case's v_root0
+                                     # is its last observed step: people slowing down or speeding up)
     resume: bool = False
 
 
@@ -225,7 +228,8 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
     and stays below `slow_speed` (a walking h0 that has to stop: evaluate's standing cases). With
     p_case_start, h0 is instead evaluate.py's start of a case without a pose: the walk clip at
     START_PHASE, facing along and moving at tau_f's first step (a generated path then starts at
-    its own speed, as evaluate's generator cases do)."""
+    its own speed, as evaluate's generator cases do). With p_v0_free, v_root0 is instead a random
+    speed along the start heading."""
     case_start = cfg.p_case_start > 0 and rng.uniform() < cfg.p_case_start
     if case_start:
         state, speed, heading = None, None, rng.uniform(-np.pi, np.pi)
@@ -249,6 +253,8 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
     else:
         traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=int(round(cfg.horizon * FPS)) + 1)
     v_root0 = (traj[1] - traj[0]) * FPS
+    if cfg.p_v0_free > 0 and rng.uniform() < cfg.p_v0_free:
+        v_root0 = rng.uniform(0, cfg.v0_free_max) * np.array([np.cos(heading), np.sin(heading)])
     if case_start:
         return states.for_case(traj, v_root0, None, rng, phase=START_PHASE), traj
     return place(state, traj[0], heading_yup(state.base_orn), velocity=v_root0), traj

@@ -47,7 +47,7 @@ phase_min: 1.0
 fast_from: checkpoints/locomotion_fast.pt
 fast_speed: 1.3
 slow_from: checkpoints/locomotion_slow.pt
-slow_below: 0.5
+slow_below: 0.6
 stand_radius: 0.4
 speed_min: 0.0
 speed_max: 2.5
@@ -56,4 +56,6 @@ p_sharp: 0.15
 p_slow: 0.25
 slow_speed: 0.3
 p_case_start: 0.5
+p_v0_free: 0.0
+v0_free_max: 1.2
 resume: false

@@ -1,8 +1,8 @@
 # Phase 18 (see checkpoints/README.md): phase 17's slow skill (checkpoints/locomotion_slow_v1.pt,
 # phase 16 A iteration 161) trained on with a smaller actor lr (2e-6), on phase 16's steady slow
 # paths (A) or with stops among them (B, p_stop 0.15). One worker each, side by side; B's iteration
-# 300 is checkpoints/locomotion_slow.pt (both resumed with --resume true --iterations 600 and
-# stopped by hand at 480):
+# 400 is checkpoints/locomotion_slow_v2.pt, its iteration 723 locomotion_slow_v3.pt (both runs resumed
+# with --resume true --iterations 600 and stopped by hand at 480; B then resumed to 800 and to 1200):
 #   A  python train_locomotion.py --config configs/train_locomotion_phase18.yaml
 #   B  python train_locomotion.py --config configs/train_locomotion_phase18.yaml --out out/phase18_b.pt --p-stop 0.15
 out: out/phase18_a.pt

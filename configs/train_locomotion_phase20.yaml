@@ -1,15 +1,16 @@
 # Phase 20 (see checkpoints/README.md): phase 19 with phase 18 B's iteration 400 as the slow skill
-# (checkpoints/locomotion_slow.pt: phase 16 A's iteration 161 trained on steady slow paths with
+# (checkpoints/locomotion_slow_v2.pt: phase 16 A's iteration 161 trained on steady slow paths with
 # 15 % stops, actor lr 2e-6, 300 iterations, then resumed to 600 and taken at 400; chosen over
 # iteration 300 on two more files of fresh slow validation paths) for the paths of mean speed
 # < 0.5 m/s in evaluate.py's rollouts. Not trained further (iterations 0 with init_from: the script
 # writes the three policies with this config):
-#   python train_locomotion.py --config configs/train_locomotion_phase20.yaml
+#   python train_locomotion.py --config configs/train_locomotion_phase20.yaml --out out/locomotion_phase20.pt
+# (checkpoints/locomotion.pt until phase 22; --out keeps that one)
 out: checkpoints/locomotion.pt
 init_from: checkpoints/locomotion_v6.pt
 fast_from: checkpoints/locomotion_fast.pt
 fast_speed: 1.3
-slow_from: checkpoints/locomotion_slow.pt
+slow_from: checkpoints/locomotion_slow_v2.pt
 slow_below: 0.5
 iterations: 0
 lead: 3.5

@@ -411,3 +411,19 @@ def test_case_start_episodes_start_as_evaluate_starts_a_case():
         assert state.phase == pytest.approx(START_PHASE)
         assert np.allclose(state.base_pos, expected.base_pos) and np.allclose(state.base_orn, expected.base_orn)
         assert np.allclose([state.base_vel[0], -state.base_vel[2]], (traj[1] - traj[0]) * 2.5)
+
+
+def test_free_v0_episodes_start_at_a_speed_of_their_own_along_the_path():
+    from common.trajectories import GeneratorConfig
+    cfg = train_locomotion.Config(p_case_start=1.0, p_v0_free=1.0, v0_free_max=1.2)
+    rng = np.random.default_rng(0)
+    states = InitialStates()
+    gaps = []
+    for _ in range(10):
+        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), None, None)
+        v, first = np.array([state.base_vel[0], -state.base_vel[2]]), (traj[1] - traj[0]) * 2.5
+        assert np.linalg.norm(v) <= 1.2 + 1e-9
+        if min(np.linalg.norm(v), np.linalg.norm(first)) > 0.1:          # along the path's start
+            assert v @ first / np.linalg.norm(v) / np.linalg.norm(first) > 0.9
+        gaps.append(abs(np.linalg.norm(v) - np.linalg.norm(first)))
+    assert max(gaps) > 0.3                                               # not the path's first step

@@ -37,6 +37,20 @@ def test_eth_ucy_fixture(tmp_path):
     assert np.allclose(t["root"][t["person"] == t["person"][0]][:3, 0], [0, 0.5, 1.0])
 
 
+def test_eth_ucy_cases_read_a_file_shared_by_two_scene_folders_once(tmp_path):
+    import evaluate
+    walk = "".join(f"{10 * k}\t1\t{0.5 * k}\t1.0\n" for k in range(25))
+    for scene, own in (("a", "x_val.txt"), ("b", "y_val.txt")):   # leave-one-out val folders
+        (tmp_path / scene / "val").mkdir(parents=True)
+        (tmp_path / scene / "val" / own).write_text(walk)
+        (tmp_path / scene / "val" / "z_val.txt").write_text(walk.replace("\t1.0", "\t3.0"))
+    cfg = evaluate.CasesConfig(source="eth_ucy", data=str(tmp_path), scenes=("a", "b"), split="val",
+                               max_per_scene=0)
+    cases = evaluate.build_cases(cfg)
+    assert sorted(set(cases["scene"])) == ["x_val", "y_val", "z_val"]
+    assert len(cases["scene"]) == 3 * (25 - 20 + 1)             # z_val's windows once, not twice
+
+
 @pytest.mark.parametrize("text,msg", [("0 1 2\n10 1 2\n", "4 columns"), ("", "empty"),
                                       ("0 1 nan 2\n", "NaN"), ("0 1 a b\n", "not a")])
 def test_eth_ucy_bad_input(tmp_path, text, msg):
