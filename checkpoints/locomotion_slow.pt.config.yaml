@@ -1,9 +1,9 @@
-# the config of out/phase18_b.pt resumed to 600 iterations (this file = its iteration 400; the first 300
-# ran with iterations 300); init_from was checkpoints/locomotion_slow.pt when it ran, the file now named
-# locomotion_slow_v1.pt
-out: out/phase18_b.pt
+# the config of out/phase21_a.pt resumed to 700 iterations (this file = its iteration 400, which ran
+# with iterations 400 and resume false; configs/train_locomotion_phase21.yaml); init_from was
+# out/phase18_b_s720.pt when it ran, the file now named locomotion_slow_v3.pt
+out: out/phase21_a.pt
 seed: 0
-iterations: 600
+iterations: 700
 workers: 1
 steps_per_worker: 1024
 horizon: 4.8
@@ -21,7 +21,7 @@ noise_end: 0.005
 noise_anneal_iters: 200
 critic_warmup: 3
 warm_start: true
-init_from: checkpoints/locomotion_slow_v1.pt
+init_from: out/phase18_b_s720.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
 heading_noise_deg: 30.0
 init_clips:
@@ -43,7 +43,7 @@ phase_min: 1.0
 fast_from: ''
 fast_speed: 1.3
 slow_from: ''
-slow_below: 0.6
+slow_below: 0.5
 stand_radius: 0.4
 speed_min: 0.15
 speed_max: 0.6
@@ -52,4 +52,6 @@ p_sharp: 0.0
 p_slow: 0.0
 slow_speed: 0.3
 p_case_start: 1.0
+p_v0_free: 0.3
+v0_free_max: 1.2
 resume: true

@@ -1,0 +1,57 @@
+# the config of out/phase18_b.pt resumed to 1,200 iterations (this file = its iteration 723; it ran
+# 300, then resumed to 600 (stopped at 480), 800 and 1,200); init_from was checkpoints/locomotion_slow.pt
+# when it started, the file now named locomotion_slow_v1.pt
+out: out/phase18_b.pt
+seed: 0
+iterations: 1200
+workers: 1
+steps_per_worker: 1024
+horizon: 4.8
+gamma: 0.99
+lam: 0.95
+clip: 0.2
+target_kl: 0.02
+epochs: 4
+minibatch: 256
+actor_lr: 2.0e-06
+task_lr: 5.0e-06
+critic_lr: 0.001
+noise_start: 0.005
+noise_end: 0.005
+noise_anneal_iters: 200
+critic_warmup: 3
+warm_start: true
+init_from: checkpoints/locomotion_slow_v1.pt
+pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
+heading_noise_deg: 30.0
+init_clips:
+- humanoid3d_walk.txt
+- walker/0walk_forward.txt
+init_poses: ''
+p_init_poses: 0.5
+real_paths: []
+p_real_paths: 0.0
+w_traj: 0.6
+w_style: 0.4
+w_power: 0.0002
+w_vel: 0.6
+max_dist: 1.0
+lead: 3.5
+lead_cross: 1.0
+phase_speed: 0.0
+phase_min: 1.0
+fast_from: ''
+fast_speed: 1.3
+slow_from: ''
+slow_below: 0.5
+stand_radius: 0.4
+speed_min: 0.15
+speed_max: 0.6
+p_stop: 0.15
+p_sharp: 0.0
+p_slow: 0.0
+slow_speed: 0.3
+p_case_start: 1.0
+p_v0_free: 0.0
+v0_free_max: 1.2
+resume: true
