@@ -172,9 +172,10 @@ _worker = {}
 
 def policy_env(ck, states):
     """The environment a locomotion checkpoint `ck` is rolled out in (its outer-loop leads, its stand
-    skill's radius, its phase clock)."""
+    skill's radius, its phase clock and the clip it runs on)."""
     cfg = ck.get("config", {})
-    return HumanoidEnv(library=states.lib, lead=cfg.get("lead", 0.0), lead_cross=cfg.get("lead_cross", 0.0),
+    return HumanoidEnv(style_clip=cfg.get("style_clip", "humanoid3d_walk.txt"), library=states.lib,
+                       lead=cfg.get("lead", 0.0), lead_cross=cfg.get("lead_cross", 0.0),
                        stand_radius=cfg.get("stand_radius", 0.0), phase_speed=cfg.get("phase_speed", 0.0),
                        phase_min=cfg.get("phase_min", 1.0))
 

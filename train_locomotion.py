@@ -28,7 +28,9 @@ mean speed < `slow_below` (a walk fine-tuned on slow paths only).
 PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
 normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
 exploration of fixed std `noise` in DeepMimic's normalised action units, annealed from
-noise_start to noise_end; Adam; one environment worker process per core. The critic trains alone
+noise_start to noise_end (with `exp_rate` < 1 only that share of the control steps explores, the
+others take the mean action, and the actor learns from the exploring ones: DeepMimic's exploration
+rate, which lets a larger noise in without the walk falling as often); Adam; one environment worker process per core. The critic trains alone
 for `critic_warmup` iterations so that the warm-started actor is not pushed by a random critic.
 Resume with --resume true: rollouts are seeded by (seed, iteration, worker), so a resumed run
 repeats the run it continues.
@@ -75,6 +77,9 @@ class Config:
                                      # makes the shipped walk fall within ~1.5 s)
     noise_end: float = 0.005
     noise_anneal_iters: int = 200
+    exp_rate: float = 1.0            # share of control steps that explore (DeepMimic's exploration
+                                     # rate); the others take the mean action, and the actor learns
+                                     # from the exploring steps only (the critic from all)
     critic_warmup: int = 3
     warm_start: bool = True          # False: train from scratch
     init_from: str = ""              # start from this locomotion checkpoint's policy (fresh optimisers)
@@ -87,6 +92,8 @@ class Config:
     p_real_paths: float = 0.3        # ... used instead of a generated path with this probability
     w_traj: float = 0.6
     w_style: float = 0.4
+    style_clip: str = "humanoid3d_walk.txt"   # the clip the style term imitates and the phase clock
+                                     # runs on (saved, evaluate.py rolls out with it)
     w_power: float = 2e-4
     w_vel: float = 0.0               # optional root-velocity term (common/humanoid.py), not PACER's
     max_dist: float = 2.0
@@ -265,8 +272,8 @@ def worker(conn, cfg, parent):
     states = InitialStates()
     env = HumanoidEnv(RewardConfig(w_traj=cfg.w_traj, w_style=cfg.w_style, w_power=cfg.w_power,
                                    w_vel=cfg.w_vel, max_dist=cfg.max_dist),
-                      library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross, phase_speed=cfg.phase_speed,
-                      phase_min=cfg.phase_min)
+                      style_clip=cfg.style_clip, library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross,
+                      phase_speed=cfg.phase_speed, phase_min=cfg.phase_min)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)
     paths, poses = load_sources(cfg)
@@ -284,15 +291,16 @@ def worker(conn, cfg, parent):
         rng = np.random.default_rng(seed)
         gen = torch.Generator().manual_seed(seed)
         obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths, poses))
-        buf = {k: [] for k in ("obs", "z", "logp", "reward", "terminal", "truncated", "next_obs")}
+        buf = {k: [] for k in ("obs", "z", "logp", "explore", "reward", "terminal", "truncated", "next_obs")}
         episodes, ret, errs = [], 0.0, []          # (length s, fell, return, mean error) each
         for k in range(n):
+            explore = cfg.exp_rate >= 1 or rng.uniform() < cfg.exp_rate
             with torch.no_grad():
-                a, z, logp = policy.act(torch.from_numpy(obs)[None], generator=gen)
+                a, z, logp = policy.act(torch.from_numpy(obs)[None], deterministic=not explore, generator=gen)
             next_obs, r, done, info = env.step(a[0].numpy().astype(np.float64))
             ret += r; errs.append(info["dist"])
             end = done or env.t >= cfg.horizon - 1e-6
-            for key, v in (("obs", obs), ("z", z[0].numpy()), ("logp", float(logp[0])), ("reward", r),
+            for key, v in (("obs", obs), ("z", z[0].numpy()), ("logp", float(logp[0])), ("explore", explore), ("reward", r),
                            ("terminal", done), ("truncated", end and not done or k == n - 1),
                            ("next_obs", next_obs)):
                 buf[key].append(v)
@@ -330,6 +338,9 @@ def gae(values, next_values, batch, gamma, lam):
 def main(argv=None):
     cfg = load_config(Config, argv, __doc__.splitlines()[0], "configs/train_locomotion.yaml")
     seed_everything(cfg.seed)
+    for clip in (cfg.style_clip, *cfg.init_clips):
+        if clip not in CLIPS:
+            raise DataError(f"unknown clip '{clip}' (the shipped clips: {', '.join(CLIPS)})")
     n_workers = cfg.workers or os.cpu_count()
     policy = LocomotionPolicy()
     if cfg.warm_start:
@@ -393,6 +404,7 @@ def main(argv=None):
             adv = (adv - adv.mean()) / (adv.std() + 1e-8)
             z = torch.from_numpy(np.concatenate([b["z"] for b in batches]))
             logp_old = torch.from_numpy(np.concatenate([b["logp"] for b in batches]))
+            explore = torch.from_numpy(np.concatenate([b["explore"] for b in batches])) > 0
             gen = torch.Generator().manual_seed(cfg.seed + it)
             lp, lv, kls, clipped = [], [], [], []
             actor_done = it < cfg.critic_warmup
@@ -402,7 +414,8 @@ def main(argv=None):
                     loss_v = ((v - ret[idx]) ** 2).mean()
                     critic_opt.zero_grad(); loss_v.backward(); critic_opt.step()
                     lv.append(loss_v.item())
-                    if actor_done:
+                    idx = idx[explore[idx]]                             # the actor: exploring steps
+                    if actor_done or len(idx) == 0:
                         continue
                     logp = policy.log_prob(policy.mean_norm_action(obs[idx]), z[idx])
                     log_ratio = logp - logp_old[idx]

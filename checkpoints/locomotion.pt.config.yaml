@@ -16,6 +16,7 @@ critic_lr: 0.001
 noise_start: 0.005
 noise_end: 0.005
 noise_anneal_iters: 200
+exp_rate: 1.0
 critic_warmup: 3
 warm_start: true
 init_from: checkpoints/locomotion_v6.pt
@@ -37,6 +38,7 @@ real_paths:
 p_real_paths: 0.25
 w_traj: 0.6
 w_style: 0.4
+style_clip: humanoid3d_walk.txt
 w_power: 0.0002
 w_vel: 0.3
 max_dist: 2.0

@@ -1,12 +1,12 @@
 # Phase 14 (see checkpoints/README.md): phase 11 (checkpoints/locomotion_v6.pt: phase 10's walk + the
-# stand skill) with a fast skill: checkpoints/locomotion_fast.pt (phase 13 C: the committed policy
+# stand skill) with a fast skill: checkpoints/locomotion_fast_v1.pt (phase 13 C: the committed policy
 # trained on fast paths only with actor lr 1e-5, iteration 500) takes the paths of mean speed
 # >= 1.3 m/s in evaluate.py's rollouts. Not trained further (iterations 0 with init_from: the script
 # writes both policies with this config):
 #   python train_locomotion.py --config configs/train_locomotion_phase14.yaml
 out: checkpoints/locomotion.pt
 init_from: checkpoints/locomotion_v6.pt
-fast_from: checkpoints/locomotion_fast.pt
+fast_from: checkpoints/locomotion_fast_v1.pt
 fast_speed: 1.3
 iterations: 0
 lead: 3.5

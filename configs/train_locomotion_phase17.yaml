@@ -1,5 +1,5 @@
 # Phase 17 (see checkpoints/README.md): phase 14 (checkpoints/locomotion_v6.pt, phase 11's walk and
-# stand skill, with the fast skill checkpoints/locomotion_fast.pt for paths of mean speed >= 1.3
+# stand skill, with the fast skill checkpoints/locomotion_fast_v1.pt for paths of mean speed >= 1.3
 # m/s) plus a slow skill: checkpoints/locomotion_slow_v1.pt (phase 16 A, the walk trained on steady
 # slow paths only with actor lr 5e-6, iteration 161) takes the paths of mean speed < 0.5 m/s in
 # evaluate.py's rollouts (the stand skill still takes those that stay within 0.4 m of their start).
@@ -8,7 +8,7 @@
 #   python train_locomotion.py --config configs/train_locomotion_phase17.yaml --out out/locomotion_phase17.pt
 out: checkpoints/locomotion.pt
 init_from: checkpoints/locomotion_v6.pt
-fast_from: checkpoints/locomotion_fast.pt
+fast_from: checkpoints/locomotion_fast_v1.pt
 fast_speed: 1.3
 slow_from: checkpoints/locomotion_slow_v1.pt
 slow_below: 0.5

@@ -1,6 +1,6 @@
 # Phase 19 (see checkpoints/README.md): phase 17 with its slow skill trained on: phase 14
 # (checkpoints/locomotion_v6.pt, phase 11's walk and stand skill, with the fast skill
-# checkpoints/locomotion_fast.pt for paths of mean speed >= 1.3 m/s) plus the slow skill of phase 18
+# checkpoints/locomotion_fast_v1.pt for paths of mean speed >= 1.3 m/s) plus the slow skill of phase 18
 # B at iteration 300 (phase 16 A's iteration 161 trained on steady slow paths with 15 % stops, actor
 # lr 2e-6; not kept as a file: the run is deterministic, the first command remakes it) for the
 # paths of mean speed < 0.5 m/s in evaluate.py's rollouts (the stand skill still takes those within
@@ -10,7 +10,7 @@
 #   python train_locomotion.py --config configs/train_locomotion_phase19.yaml --out out/locomotion_phase19.pt
 out: checkpoints/locomotion.pt
 init_from: checkpoints/locomotion_v6.pt
-fast_from: checkpoints/locomotion_fast.pt
+fast_from: checkpoints/locomotion_fast_v1.pt
 fast_speed: 1.3
 slow_from: out/phase18_b_it300.pt
 slow_below: 0.5

@@ -8,7 +8,7 @@
 # (checkpoints/locomotion.pt until phase 22; --out keeps that one)
 out: checkpoints/locomotion.pt
 init_from: checkpoints/locomotion_v6.pt
-fast_from: checkpoints/locomotion_fast.pt
+fast_from: checkpoints/locomotion_fast_v1.pt
 fast_speed: 1.3
 slow_from: checkpoints/locomotion_slow_v2.pt
 slow_below: 0.5

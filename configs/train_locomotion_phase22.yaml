@@ -4,10 +4,10 @@
 # chosen on validation: on fresh 0.5-0.6 m/s validation futures the skill follows more than the walk,
 # on 0.6-0.7 m/s fewer) in evaluate.py's rollouts. Not trained further (iterations 0 with init_from:
 # the script writes the three policies with this config):
-#   python train_locomotion.py --config configs/train_locomotion_phase22.yaml
-out: checkpoints/locomotion.pt
+#   python train_locomotion.py --config configs/train_locomotion_phase22.yaml   # out/locomotion_phase22.pt (it was checkpoints/locomotion.pt until phase 24)
+out: out/locomotion_phase22.pt
 init_from: checkpoints/locomotion_v6.pt
-fast_from: checkpoints/locomotion_fast.pt
+fast_from: checkpoints/locomotion_fast_v1.pt
 fast_speed: 1.3
 slow_from: checkpoints/locomotion_slow.pt
 slow_below: 0.6

@@ -1,4 +1,5 @@
 """The humanoid environment, the shipped checkpoint reader, PPO and the locomotion evaluation."""
+import csv
 import dataclasses
 import os
 
@@ -427,3 +428,31 @@ def test_free_v0_episodes_start_at_a_speed_of_their_own_along_the_path():
             assert v @ first / np.linalg.norm(v) / np.linalg.norm(first) > 0.9
         gaps.append(abs(np.linalg.norm(v) - np.linalg.norm(first)))
     assert max(gaps) > 0.3                                               # not the path's first step
+
+
+def test_actor_learns_from_exploring_steps_only(tmp_path):
+    """exp_rate: the share of control steps that explore; with none the actor has nothing to learn
+    from (the critic still does), with some it moves."""
+    base = ["--workers", "1", "--steps-per-worker", "48", "--minibatch", "48", "--epochs", "1",
+            "--critic-warmup", "0", "--actor-lr", "1e-3", "--task-lr", "1e-3", "--iterations", "1"]
+    before = LocomotionPolicy()
+    train_locomotion.warm_start(before, train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    for rate, moves in (("0", False), ("0.5", True)):
+        out = str(tmp_path / f"loco_{rate}.pt")
+        train_locomotion.main(base + ["--out", out, "--exp-rate", rate])
+        p, _ = load_policy(out)
+        assert any(not torch.equal(a, b) for a, b in zip(before.actor.parameters(), p.actor.parameters())) == moves
+        row = list(csv.DictReader(open(out + ".csv")))[-1]
+        assert (int(row["actor_steps"]) > 0) == moves
+
+
+def test_style_clip_is_saved_and_sets_the_rollouts_clock(tmp_path, lib):
+    out = str(tmp_path / "run.pt")
+    train_locomotion.main(["--out", out, "--workers", "1", "--steps-per-worker", "16", "--minibatch", "16",
+                           "--iterations", "1", "--style-clip", "humanoid3d_run.txt"])
+    _, ck = load_policy(out)
+    env = evaluate.policy_env(ck, InitialStates(lib))
+    assert env.cycle == pytest.approx(lib.duration("humanoid3d_run.txt"))
+    env.close()
+    with pytest.raises(DataError, match="unknown clip 'humanoid3d_sprint.txt'"):
+        train_locomotion.main(["--out", str(tmp_path / "x.pt"), "--style-clip", "humanoid3d_sprint.txt"])
