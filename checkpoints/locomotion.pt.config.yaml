@@ -47,7 +47,7 @@ lead_cross: 1.0
 phase_speed: 0.0
 phase_min: 1.0
 fast_from: checkpoints/locomotion_fast.pt
-fast_speed: 1.3
+fast_speed: 1.1
 slow_from: checkpoints/locomotion_slow.pt
 slow_below: 0.6
 stand_radius: 0.4

@@ -1,5 +1,5 @@
-# phase 23 F, iteration 2001 (checkpoints/README.md); init_from named the previous fast skill, renamed since to checkpoints/locomotion_fast_v1.pt
-out: out/phase23_f.pt
+# phase 25 I, iteration 377 (checkpoints/README.md): init_from is the phase 24 fast skill, renamed since to checkpoints/locomotion_fast_v2.pt
+out: out/phase25_i.pt
 seed: 0
 iterations: 3000
 workers: 1
@@ -45,10 +45,10 @@ fast_speed: 1.3
 slow_from: ''
 slow_below: 0.5
 stand_radius: 0.4
-speed_min: 1.4
+speed_min: 0.6
 speed_max: 2.4
 p_stop: 0.0
-p_sharp: 0.05
+p_sharp: 0.15
 p_slow: 0.0
 slow_speed: 0.3
 p_case_start: 0.5

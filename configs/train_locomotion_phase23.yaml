@@ -10,7 +10,7 @@
 #   D  the fast skill's own settings, the whole batch per step:
 #      ... --out out/phase23_d.pt --minibatch 1024 --set style_clip=humanoid3d_walk.txt --set phase_speed=1.0
 #   E  D at actor lr 3e-6: ... --out out/phase23_e.pt (D's flags) --actor-lr 3e-6
-#   F  D with DeepMimic's exploration rate (a fifth of the steps explore, at noise 0.03) = locomotion_fast.pt
+#   F  D with DeepMimic's exploration rate (a fifth of the steps explore, at noise 0.03) = locomotion_fast_v2.pt
 #      at iteration 2,001:
 #      ... --out out/phase23_f.pt (D's flags) --exp-rate 0.2 --noise-start 0.03 --noise-end 0.03
 #   G  F at actor lr 3e-6: ... --out out/phase23_g.pt (F's flags) --actor-lr 3e-6

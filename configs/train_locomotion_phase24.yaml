@@ -1,12 +1,12 @@
-# Phase 24 (see checkpoints/README.md): phase 22 with phase 23 F's fast skill (checkpoints/locomotion_fast.pt:
+# Phase 24 (see checkpoints/README.md): phase 22 with phase 23 F's fast skill (checkpoints/locomotion_fast_v2.pt:
 # phase 13 C's fast skill trained on fast paths with DeepMimic's exploration rate, --exp-rate 0.2 at
 # noise 0.03, the whole batch per actor step) for the paths of mean speed >= fast_speed (chosen on
 # validation) in evaluate.py's rollouts. Not trained further (iterations 0 with init_from: the script
 # writes the three policies with this config):
-#   python train_locomotion.py --config configs/train_locomotion_phase24.yaml
-out: checkpoints/locomotion.pt
+#   python train_locomotion.py --config configs/train_locomotion_phase24.yaml   # out/locomotion_phase24.pt (checkpoints/locomotion.pt until phase 25)
+out: out/locomotion_phase24.pt
 init_from: checkpoints/locomotion_v6.pt
-fast_from: checkpoints/locomotion_fast.pt
+fast_from: checkpoints/locomotion_fast_v2.pt
 fast_speed: 1.3
 slow_from: checkpoints/locomotion_slow.pt
 slow_below: 0.6
