@@ -30,8 +30,8 @@ normalised (DeepMimic's fixed state normaliser + running task/critic normalisers
 exploration of fixed std `noise` in DeepMimic's normalised action units, annealed from
 noise_start to noise_end (with `exp_rate` < 1 only that share of the control steps explores, the
 others take the mean action, and the actor learns from the exploring ones: DeepMimic's exploration
-rate, which lets a larger noise in without the walk falling as often); Adam; one environment worker process per core. The critic trains alone
-for `critic_warmup` iterations so that the warm-started actor is not pushed by a random critic.
+rate, which lets a larger noise in without the walk falling as often); Adam; one environment
+worker process per core. The critic trains alone for `critic_warmup` iterations so that the warm-started actor is not pushed by a random critic.
 Resume with --resume true: rollouts are seeded by (seed, iteration, worker), so a resumed run
 repeats the run it continues.
 """
@@ -300,8 +300,8 @@ def worker(conn, cfg, parent):
             next_obs, r, done, info = env.step(a[0].numpy().astype(np.float64))
             ret += r; errs.append(info["dist"])
             end = done or env.t >= cfg.horizon - 1e-6
-            for key, v in (("obs", obs), ("z", z[0].numpy()), ("logp", float(logp[0])), ("explore", explore), ("reward", r),
-                           ("terminal", done), ("truncated", end and not done or k == n - 1),
+            for key, v in (("obs", obs), ("z", z[0].numpy()), ("logp", float(logp[0])), ("explore", explore),
+                           ("reward", r), ("terminal", done), ("truncated", end and not done or k == n - 1),
                            ("next_obs", next_obs)):
                 buf[key].append(v)
             if end:
