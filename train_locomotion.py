@@ -31,7 +31,8 @@ exploration of fixed std `noise` in DeepMimic's normalised action units, anneale
 noise_start to noise_end (with `exp_rate` < 1 only that share of the control steps explores, the
 others take the mean action, and the actor learns from the exploring ones: DeepMimic's exploration
 rate, which lets a larger noise in without the walk falling as often); Adam; one environment
-worker process per core. The critic trains alone for `critic_warmup` iterations so that the warm-started actor is not pushed by a random critic.
+worker process per core. The critic trains alone for `critic_warmup` iterations so that the
+warm-started actor is not pushed by a random critic.
 Resume with --resume true: rollouts are seeded by (seed, iteration, worker), so a resumed run
 repeats the run it continues.
 """
