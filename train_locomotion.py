@@ -3,8 +3,8 @@
 Reads   the DeepMimic walk policy shipped in pybullet_data (TensorFlow bundle, read in pure
         Python) for the warm start; the shipped mocap clips for initial states and style.
 Writes  <out> (checkpoints/locomotion.pt)   the policy + config (what evaluate.py loads), atomically,
-                                            each iteration
-        <out>.resume.pt                     the same + optimiser states, for --resume
+                                            each iteration (with `ema`: the weights' moving average)
+        <out>.resume.pt                     the trained policy + optimiser states, for --resume
         <out>.csv                           one row per iteration: samples/s, episode length,
                                             returns, tracking error, falls
         <out>.config.yaml
@@ -82,6 +82,9 @@ class Config:
                                      # rate); the others take the mean action, and the actor learns
                                      # from the exploring steps only (the critic from all)
     critic_warmup: int = 3
+    ema: float = 0.0                 # > 0: <out> holds the exponential moving average of the policy's
+                                     # weights, this much per iteration (the trained weights stay in
+                                     # <out>.resume.pt): single iterates of a fine-tuning swing
     warm_start: bool = True          # False: train from scratch
     init_from: str = ""              # start from this locomotion checkpoint's policy (fresh optimisers)
     pretrained: str = "data/policies/humanoid3d/humanoid3d_walk.ckpt"   # in pybullet_data
@@ -354,6 +357,7 @@ def main(argv=None):
                                   {"params": policy.task_in.parameters(), "lr": cfg.task_lr}])
     critic_opt = torch.optim.Adam(policy.critic.parameters(), lr=cfg.critic_lr)
     start, samples, wall0 = 0, 0, 0.0
+    ema = None
     log_path = cfg.out + ".csv"
     resume_path = cfg.out + ".resume.pt" if os.path.exists(cfg.out + ".resume.pt") else cfg.out
     if cfg.resume and os.path.exists(resume_path):
@@ -366,10 +370,13 @@ def main(argv=None):
                              (cfg.actor_lr, cfg.task_lr, cfg.critic_lr)):
             group["lr"] = lr                     # the learning rates are the config's, not the file's
         start, samples, wall0 = ck["iteration"], ck["samples"], ck["wall_s"]
+        ema = ck.get("ema") if cfg.ema else None
         print(f"train_locomotion: resuming {resume_path} at iteration {start}")
     elif os.path.exists(log_path):
         os.remove(log_path)
     save_config(cfg, cfg.out)
+    if cfg.ema and ema is None:                 # the average starts at the weights training starts from
+        ema = {k: v.clone() for k, v in policy.state_dict().items()}
 
     ctx = mp.get_context("fork")
     pipes, procs = [], []
@@ -433,6 +440,12 @@ def main(argv=None):
 
             # normalisers move after the update: during it, log-probs must be the rollout's
             policy.task_norm.update(obs[:, STATE_SIZE:]); policy.critic_norm.update(obs)
+            if ema is not None:
+                for k, v in policy.state_dict().items():
+                    if v.is_floating_point():
+                        ema[k].mul_(cfg.ema).add_((1 - cfg.ema) * v)
+                    else:
+                        ema[k].copy_(v)
             samples += len(obs)
             eps = np.concatenate([b["episodes"] for b in batches])
             wall = wall0 + time.time() - t_start
@@ -451,7 +464,7 @@ def main(argv=None):
                 if new:
                     w.writeheader()
                 w.writerow(row)
-            save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall, skills)
+            save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall, skills, ema)
             bar.set_postfix(sps=f"{row['samples_per_s']:.0f}", err=f"{row['track_error_m']:.2f}",
                             fall=f"{row['fall_rate']:.2f}", rollout=f"{t_roll:.1f}s")
     finally:
@@ -460,7 +473,7 @@ def main(argv=None):
         for p in procs:
             p.join(timeout=10)
     if start >= cfg.iterations:            # nothing to train: still write <out> and <out>.resume.pt
-        save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0, skills)
+        save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0, skills, ema)
     return policy
 
 
@@ -471,12 +484,14 @@ def skill_entry(path):
     return {**{k: src[k] for k in ("policy", "config", "iteration", "samples", "wall_s")}, "source": path}
 
 
-def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall, skills=None):
+def save_checkpoints(cfg, policy, actor_opt, critic_opt, iteration, samples, wall, skills=None, ema=None):
+    """<out>.resume.pt: the trained weights, optimisers (and the average); <out>: the policy (the
+    average with `ema`) alone."""
     slim = {"kind": "locomotion_policy", "policy": policy.state_dict(), "iteration": iteration,
             "samples": samples, "wall_s": wall, "config": dataclasses.asdict(cfg), **(skills or {})}
-    atomic_torch_save({**slim, "actor_opt": actor_opt.state_dict(),
-                       "critic_opt": critic_opt.state_dict()}, cfg.out + ".resume.pt")
-    atomic_torch_save(slim, cfg.out)
+    atomic_torch_save({**slim, "actor_opt": actor_opt.state_dict(), "critic_opt": critic_opt.state_dict(),
+                       **({"ema": ema} if ema is not None else {})}, cfg.out + ".resume.pt")
+    atomic_torch_save({**slim, "policy": ema} if ema is not None else slim, cfg.out)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ noise_end: 0.005
 noise_anneal_iters: 200
 exp_rate: 1.0
 critic_warmup: 3
+ema: 0.0
 warm_start: true
 init_from: checkpoints/locomotion_v6.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
@@ -47,9 +48,9 @@ lead_cross: 1.0
 phase_speed: 0.0
 phase_min: 1.0
 fast_from: checkpoints/locomotion_fast.pt
-fast_speed: 1.1
+fast_speed: 0.7
 slow_from: checkpoints/locomotion_slow.pt
-slow_below: 0.6
+slow_below: 0.7
 stand_radius: 0.4
 speed_min: 0.0
 speed_max: 2.5

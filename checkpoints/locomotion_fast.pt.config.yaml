@@ -1,7 +1,6 @@
-# phase 25 I, iteration 377 (checkpoints/README.md): init_from is the phase 24 fast skill, renamed since to checkpoints/locomotion_fast_v2.pt
-out: out/phase25_i.pt
+out: out/phase26_k.pt
 seed: 0
-iterations: 3000
+iterations: 4000
 workers: 1
 steps_per_worker: 1024
 horizon: 4.8
@@ -19,6 +18,7 @@ noise_end: 0.03
 noise_anneal_iters: 200
 exp_rate: 0.2
 critic_warmup: 3
+ema: 0.995
 warm_start: true
 init_from: checkpoints/locomotion_fast.pt
 pretrained: data/policies/humanoid3d/humanoid3d_walk.ckpt
@@ -35,7 +35,7 @@ w_style: 0.4
 style_clip: humanoid3d_walk.txt
 w_power: 0.0002
 w_vel: 0.6
-max_dist: 1.0
+max_dist: 0.45
 lead: 3.5
 lead_cross: 1.0
 phase_speed: 1.0
@@ -54,4 +54,4 @@ slow_speed: 0.3
 p_case_start: 0.5
 p_v0_free: 0.0
 v0_free_max: 1.2
-resume: false
+resume: true

@@ -1,4 +1,4 @@
-# Phase 25 (see checkpoints/README.md): phase 24 with phase 25 I's fast skill (checkpoints/locomotion_fast.pt:
+# Phase 25 (see checkpoints/README.md): phase 24 with phase 25 I's fast skill (checkpoints/locomotion_fast_v3.pt, then locomotion_fast.pt:
 # phase 24's fast skill trained on with the exploration rate on mixed paths of 0.6-2.4 m/s, 377
 # iterations) for the paths of mean speed >= 1.1 m/s (the threshold chosen on validation) in
 # evaluate.py's rollouts. Not trained further (iterations 0 with init_from: the script writes the
@@ -6,7 +6,7 @@
 #   python train_locomotion.py --config configs/train_locomotion_phase25.yaml
 out: checkpoints/locomotion.pt
 init_from: checkpoints/locomotion_v6.pt
-fast_from: checkpoints/locomotion_fast.pt
+fast_from: checkpoints/locomotion_fast_v3.pt
 fast_speed: 1.1
 slow_from: checkpoints/locomotion_slow.pt
 slow_below: 0.6

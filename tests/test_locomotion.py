@@ -456,3 +456,23 @@ def test_style_clip_is_saved_and_sets_the_rollouts_clock(tmp_path, lib):
     env.close()
     with pytest.raises(DataError, match="unknown clip 'humanoid3d_sprint.txt'"):
         train_locomotion.main(["--out", str(tmp_path / "x.pt"), "--style-clip", "humanoid3d_sprint.txt"])
+
+
+def test_ema_checkpoint_holds_the_average_and_resume_keeps_training_the_weights(tmp_path):
+    """ema: <out> is the moving average of the weights (from the start's), <out>.resume.pt the
+    trained weights, and a resumed run goes on averaging."""
+    out = str(tmp_path / "loco.pt")
+    args = ["--out", out, "--workers", "1", "--steps-per-worker", "48", "--minibatch", "24", "--epochs", "1",
+            "--critic-warmup", "0", "--actor-lr", "1e-3", "--set", "ema=0.5"]
+    start = LocomotionPolicy()
+    train_locomotion.warm_start(start, train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    train_locomotion.main(args + ["--iterations", "1"])
+    avg, trained = torch.load(out, weights_only=False)["policy"], torch.load(out + ".resume.pt", weights_only=False)
+    w0, w1 = start.state_dict()["actor.4.weight"], trained["policy"]["actor.4.weight"]
+    assert not torch.equal(w0, w1)
+    assert torch.allclose(avg["actor.4.weight"], (w0 + w1) / 2)
+    assert torch.equal(trained["ema"]["actor.4.weight"], avg["actor.4.weight"])
+    train_locomotion.main(args + ["--iterations", "2", "--resume", "true"])
+    avg2, trained2 = torch.load(out, weights_only=False)["policy"], torch.load(out + ".resume.pt", weights_only=False)
+    assert torch.allclose(avg2["actor.4.weight"], (avg["actor.4.weight"] + trained2["policy"]["actor.4.weight"]) / 2)
+    load_policy(out)                                     # evaluate.py loads the average
