@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # The README's result tables, each from its own command (outputs in out/tables/, tables in results/).
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
+#   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error (the generator's own path
+#                                 model from each person's latent state) beside the K = 1 sweep, and which of
+#                                 the two the pose LocoVal scores higher (needs `demo` first; ~1 min)
 #   bash run_tables.sh demo_ablations   meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
 #   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
 #                                 against the committed, the jagged-path and the hard-negative LocoVal:
@@ -54,6 +57,11 @@ demo() {
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k20 --resume true
     cp out/tables/demo_k20/table.md results/demo_k20.md
+}
+
+demo_bound() {
+    [ -f out/tables/demo_k1/table.json ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
+    $PY demo/bayes_bound.py --sweep-dir out/tables/demo_k1 --out results/demo_bound.md
 }
 
 demo_ablations() {
@@ -232,6 +240,7 @@ EOF
 
 case "${1:-}" in
     demo) demo; readme ;;
+    demo_bound) demo_bound; readme ;;
     demo_ablations) demo_ablations; readme ;;
     demo_exploit) demo_exploit; readme ;;
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
@@ -239,7 +248,7 @@ case "${1:-}" in
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
     eth_ucy_ensemble) eth_ucy_ensemble; readme ;;
     cmu) cmu; readme ;;
-    all) demo; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
+    all) demo; demo_bound; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
 esac

@@ -14,7 +14,8 @@ and turned to face along the path. Then imperfections are planted at known rows:
   bad:  'jitter' (all joints noisy, a few far off), 'lying' (body tipped over on the ground,
         labelled walking like the frames around it), 'sitting' (a stop of 5-10 frames sitting
         on a bench, labelled sitting in the actions file)
-Scenes 0-2 are the train split, 3 val, 4 test.
+Scenes 0-2 are the train split, 3 val, 4 test. `generate` also returns each person's latent state
+and `sample_futures` draws its future from the path model: demo/bayes_bound.py uses them.
 
     python demo/make_demo_data.py            # rewrites the files in demo/
 """
@@ -83,44 +84,74 @@ def sitting_pose(stand):
     return p
 
 
+SUB = 12                                         # the path is integrated at 30 Hz (12 steps a frame)
+
+
+def step_path(pos, yaw, yaw_rate, v, stander, noise, dt):
+    """One 30 Hz step of the path model, for one person or arrays of samples (pos (..., 2)): the
+    heading rate is an Ornstein-Uhlenbeck process (decay 0.5 /s, 0.6 rad/s per sqrt(s) of unit
+    `noise`; damped for standers), the speed v is the person's own (0 while sitting)."""
+    yaw_rate = yaw_rate + (-0.5 * yaw_rate * dt + 0.6 * np.sqrt(dt) * noise)
+    if stander:
+        yaw_rate = yaw_rate * 0.9
+    yaw = yaw + yaw_rate * dt
+    return pos + v * dt * np.stack([np.cos(yaw), np.sin(yaw)], -1), yaw, yaw_rate
+
+
+def sitting_at(latent, frame):
+    """Whether a person is in its sitting stop (walkers only; sit_at -1: none) at a frame."""
+    return 0 <= latent["sit_at"] <= frame < latent["sit_at"] + latent["sit_len"]
+
+
 def make_person(rng, cfg, clips, n_frames):
-    """Path (T, 2), yaw (T,), local poses (T, 24, 3) and action labels of one person."""
+    """Path (T, 2), yaw (T,), local poses (T, 24, 3), action labels and the latent state of one
+    person (kind, speed, sitting stop, heading rate (T,) at every frame)."""
     kind = rng.choice(["walker", "runner", "stander"],
                       p=[1 - cfg.p_runner - cfg.p_stander, cfg.p_runner, cfg.p_stander])
     name = rng.choice(RUN_CLIPS if kind == "runner" else WALK_CLIPS)
     poses, clip_speed, cycle = clips[name]
     speed = {"walker": rng.uniform(0.8, 1.6), "runner": rng.uniform(2.5, 3.5), "stander": 0.0}[kind]
-    sub = 12                                     # integrate the path at 30 Hz
-    dt = 1.0 / (cfg.fps * sub)
+    dt = 1.0 / (cfg.fps * SUB)
     yaw = rng.uniform(-np.pi, np.pi)
     pos = rng.uniform(-8, 8, size=2)
     yaw_rate, phase = 0.0, rng.uniform()
-    path, yaws, local = [], [], []
     stand = poses.mean(0)                        # cycle average: a neutral standing pose
     sit_at = rng.integers(5, n_frames - 15) if (kind == "walker" and rng.uniform() < cfg.p_sitter) else -1
-    sit_len = rng.integers(5, 11)
-    actions = []
-    for k in range(n_frames * sub):
-        frame = k // sub
-        sitting = 0 <= sit_at <= frame < sit_at + sit_len
+    latent = {"kind": kind, "speed": speed, "sit_at": sit_at, "sit_len": rng.integers(5, 11)}
+    path, yaws, rates, local, actions = [], [], [], [], []
+    for k in range(n_frames * SUB):
+        frame = k // SUB
+        sitting = sitting_at(latent, frame)
         v = 0.0 if sitting else speed
-        yaw_rate += -0.5 * yaw_rate * dt + 0.6 * np.sqrt(dt) * rng.normal()
-        if kind == "stander":
-            yaw_rate *= 0.9
-        yaw += yaw_rate * dt
-        pos = pos + v * dt * np.array([np.cos(yaw), np.sin(yaw)])
+        pos, yaw, yaw_rate = step_path(pos, yaw, yaw_rate, v, kind == "stander", rng.normal(), dt)
         phase = (phase + v / clip_speed * dt / cycle) % 1.0
-        if k % sub == 0:
+        if k % SUB == 0:
             if sitting:
                 pose = sitting_pose(stand)
             elif kind == "stander":
                 pose = stand + rng.normal(0, 0.005, size=3)
             else:
                 pose = poses[int(phase * len(poses)) % len(poses)]
-            path.append(pos.copy()); yaws.append(yaw); local.append(pose)
+            path.append(pos.copy()); yaws.append(yaw); rates.append(yaw_rate); local.append(pose)
             actions.append("sitting" if sitting else {"walker": "walking", "runner": "running",
                                                       "stander": "standing"}[kind])
-    return np.array(path), np.array(yaws), np.array(local), actions
+    latent["yaw_rate"] = np.array(rates)
+    return np.array(path), np.array(yaws), np.array(local), actions, latent
+
+
+def sample_futures(latent, frame, steps, n, rng, fps=2.5):
+    """n draws (n, steps, 2) of a person's path at the `steps` frames after `frame` (an index into
+    its own frames) from the path model, given its latent state there (a latent of `generate`)."""
+    dt = 1.0 / (fps * SUB)
+    pos = np.repeat(latent["path"][frame][None], n, 0)                 # (n, 2)
+    yaw, yaw_rate = np.full(n, latent["yaw"][frame]), np.full(n, latent["yaw_rate"][frame])
+    out = []
+    for k in range(frame * SUB + 1, (frame + steps) * SUB + 1):        # frame f is drawn after step f * SUB
+        v = 0.0 if sitting_at(latent, k // SUB) else latent["speed"]
+        pos, yaw, yaw_rate = step_path(pos, yaw, yaw_rate, v, latent["kind"] == "stander", rng.normal(size=n), dt)
+        if k % SUB == 0:
+            out.append(pos)
+    return np.stack(out, 1)
 
 
 def plant(rng, cfg, local, actions):
@@ -152,20 +183,23 @@ def plant(rng, cfg, local, actions):
     return swap, bad
 
 
-def main(argv=None):
-    cfg = load_config(Config, argv, "make the synthetic demo dataset")
+def generate(cfg):
+    """Columns of every row (person, frame, root, scene, split, joints, action, swap, bad) and the
+    latent state of every person (make_person's, with `start`, its first frame)."""
     seed_everything(cfg.seed)
     rng = np.random.default_rng(cfg.seed)
     clips = {name: clip_local_poses(name) for name in WALK_CLIPS + RUN_CLIPS}
     splits = ["train"] * max(cfg.scenes - 2, 1) + ["val", "test"]
     cols = {k: [] for k in ("person", "frame", "root", "scene", "split", "joints", "action",
                             "swap", "bad")}
+    latents = []
     pid = 0
     for s in range(cfg.scenes):
         for _ in range(cfg.people_per_scene):
             n = int(rng.integers(cfg.min_frames, cfg.max_frames + 1))
             start = int(rng.integers(0, 30))
-            path, yaw, local, actions = make_person(rng, cfg, clips, n)
+            path, yaw, local, actions, latent = make_person(rng, cfg, clips, n)
+            latents.append({**latent, "start": start, "path": path, "yaw": yaw})
             local = local * rng.uniform(0.9, 1.1) + rng.normal(0, cfg.pose_noise, size=local.shape)
             swap, bad = plant(rng, cfg, local, actions)
             world = np.einsum("tij,tkj->tki", axis_rotation("z", yaw), local)
@@ -175,7 +209,12 @@ def main(argv=None):
             cols["scene"].append(np.full(n, f"demo_scene{s}")); cols["split"].append(np.full(n, splits[s]))
             cols["action"].append(np.array(actions)); cols["swap"].append(swap); cols["bad"].append(bad)
             pid += 1
-    c = {k: np.concatenate(v) for k, v in cols.items()}
+    return {k: np.concatenate(v) for k, v in cols.items()}, latents
+
+
+def main(argv=None):
+    cfg = load_config(Config, argv, "make the synthetic demo dataset")
+    c, latents = generate(cfg)
     tracks_path = os.path.join(cfg.out_dir, "demo_tracks.npz")
     tracks = make_tracks(c["person"], c["frame"], c["root"], c["scene"], c["split"], cfg.fps,
                          "smpl24", c["joints"], path=tracks_path)
@@ -188,7 +227,7 @@ def main(argv=None):
                                                  c["frame"][order], c["action"][order])]
     atomic_write_text(os.path.join(cfg.out_dir, "demo_actions.csv"), "\n".join(lines) + "\n")
     save_config(cfg, tracks_path)
-    print(f"demo data: {pid} people, {len(order)} rows in {cfg.scenes} scenes -> {tracks_path}; "
+    print(f"demo data: {len(latents)} people, {len(order)} rows in {cfg.scenes} scenes -> {tracks_path}; "
           f"planted {np.count_nonzero(c['swap'])} swaps, "
           + ", ".join(f"{np.count_nonzero(c['bad'] == b)} {b}" for b in ("jitter", "lying", "sitting")))
 
