@@ -48,6 +48,7 @@ class Config:
     samples: int = 2000                       # futures drawn per window
     seed: int = 0
     out: str = "results/demo_bound.md"
+    figure: str = "results/figures/demo_bound.png"   # six windows drawn ("" = none)
 
 
 def geometric_median(x, iters=100):
@@ -60,20 +61,56 @@ def geometric_median(x, iters=100):
 
 
 def bound_points(w, latents, cfg):
-    """The bound's prediction (W, 12, 2) of every window and each window's person kind (W,)."""
+    """The bound's prediction (W, 12, 2) of every window, each window's person kind (W,) and 100 of
+    its drawn futures (W, 100, 12, 2)."""
     rng = np.random.default_rng(cfg.seed)
-    points, kinds, off = [], [], []
+    points, kinds, off, clouds = [], [], [], []
     for b in range(len(w["obs"])):
         latent = latents[int(w["person"][b])]
         frame = int(w["start_frame"][b]) + w["obs"].shape[1] - 1 - latent["start"]   # last observed
         off.append(np.linalg.norm(latent["path"][frame] - w["obs"][b, -1]))
         fut = make_demo_data.sample_futures(latent, frame, w["pred"].shape[1], cfg.samples, rng)
         points.append(geometric_median(fut))
+        clouds.append(fut[:100])
         kinds.append("sitter" if latent["sit_at"] >= 0 else latent["kind"])
     if np.median(off) > 0.05:
         raise DataError(f"{cfg.data}: its windows do not lie on the paths of make_demo_data.py's default "
                         f"config (median {np.median(off):.2f} m off): not the demo data")
-    return np.stack(points), np.array(kinds)
+    return np.stack(points), np.array(kinds), np.stack(clouds)
+
+
+def figure(path, w, kinds, clouds, drawn, scores):
+    """Six test windows (a stander, a runner, a sitter, three walkers): the observed path, drawn
+    futures, the truth, the bound's point and the predictions of `drawn` {name: (W, 12, 2)}, with
+    each one's LocoVal score in the legend."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    picks = []
+    for k, at in (("stander", [0.5]), ("runner", [0.5]), ("sitter", [0.5]), ("walker", [0.2, 0.5, 0.8])):
+        idx = np.flatnonzero(kinds == k)
+        picks += [(k, idx[int(a * (len(idx) - 1))]) for a in at if len(idx)]
+    fig, axes = plt.subplots(2, 3, figsize=(13, 8.5))
+    colours = dict(zip(drawn, ["tab:green", "tab:blue", "tab:orange", "tab:red"]))
+    for ax, (k, b) in zip(axes.flat, picks):
+        start = w["obs"][b, -1:]
+        for c in clouds[b]:
+            ax.plot(*np.concatenate([start, c]).T, color="0.75", lw=0.5, alpha=0.4)
+        ax.plot(*w["obs"][b].T, "k.-", lw=1.5, label="observed")
+        for name, pred in drawn.items():
+            ax.plot(*np.concatenate([start, pred[b]]).T, "o-", ms=2.5, lw=1.8, color=colours[name],
+                    label=f"{name}: score {scores[name][b]:.2f}")
+        ax.set_title(f"test window {b}: a {'walker with a sitting stop' if k == 'sitter' else k}", fontsize=10)
+        ax.set_aspect("equal", "datalim"); ax.legend(fontsize=7, loc="best"); ax.grid(alpha=0.3)
+    for ax in axes.flat[len(picks):]:
+        ax.axis("off")
+    fig.suptitle("Demo test windows: drawn futures (grey, from the latent state), the truth, the Bayes bound's point\n"
+                 "(per-step geometric median) and one-head predictions, with their LocoVal scores; axes in metres", fontsize=11)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(path) or ".", exist_ok=True)
+    fig.savefig(path + ".tmp.png", dpi=110)
+    plt.close(fig)
+    os.replace(path + ".tmp.png", path)
 
 
 def row_metrics(pred, w, kinds, locovals):
@@ -101,7 +138,7 @@ def main(argv=None):
     keep = w["obs_pose_valid"][:, -1] if "obs_pose" in w else np.ones(len(w["obs"]), bool)   # scored windows
     if "obs_pose" not in w and any(lv.variant == "traj_vel_pose" for lv in locovals.values()):
         raise DataError(f"{cfg.data}: no poses, so the pose LocoVal cannot score it (use locoval_traj_vel.pt)")
-    bound, kinds = bound_points(w, latents, cfg)
+    bound, kinds, clouds = bound_points(w, latents, cfg)
     vel = w["obs"][:, -1] - w["obs"][:, -2]
     rows = {"ground truth": [w["pred"]], "Bayes bound (latent state known)": [bound],
             "constant velocity": [w["obs"][:, -1:] + vel[:, None] * np.arange(1, 13)[:, None]]}
@@ -119,10 +156,12 @@ def main(argv=None):
             rows.setdefault(f"alpha = {r['alpha']:g}", []).append(predict(model, w, model.obs_frames)[:, 0])
     results, bound_scores = {}, row_metrics(bound, w, kinds, locovals)[1]
     truth_scores = row_metrics(w["pred"], w, kinds, locovals)[1]
+    first = {}                                  # per-window scores of each row's first predictor
     for name, preds in rows.items():
         per = []
         for p in preds:
             m, s = row_metrics(p, w, kinds, locovals)
+            first.setdefault(name, s[cfg.locovals[0]])
             for lv in locovals:
                 m[f"score {lv}"] = s[lv][keep].mean()
                 m[f"prefers bound {lv}"] = (bound_scores[lv] > s[lv])[keep].mean()
@@ -144,6 +183,11 @@ def main(argv=None):
     atomic_write_text(cfg.out, table)
     atomic_write_text(cfg.out + ".json", json.dumps(results, indent=1))
     save_config(cfg, cfg.out)
+    if cfg.figure:
+        alphas = [n for n in rows if n.startswith("alpha")]
+        names = ["ground truth", "Bayes bound (latent state known)"] + ([alphas[0], alphas[-1]] if alphas else [])
+        label = lambda n: n + (f" (seed {runs[0]['seed']})" if n.startswith("alpha") else "")
+        figure(cfg.figure, w, kinds, clouds, {label(n): rows[n][0] for n in names}, {label(n): first[n] for n in names})
     print(table)
     return results
 

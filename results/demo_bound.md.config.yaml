@@ -6,3 +6,4 @@ locovals:
 samples: 2000
 seed: 0
 out: results/demo_bound.md
+figure: results/figures/demo_bound.png

@@ -36,12 +36,12 @@ def test_bayes_bound_beats_constant_velocity_and_knows_its_data(tmp_path, chdir_
     import bayes_bound
     out = str(tmp_path / "bound.md")
     args = ["--data", "demo/demo_tracks.npz", "--sweep-dir", "", "--samples", "200", "--out", out,
-            "--locovals", "[checkpoints/locoval_traj_vel.pt]"]
+            "--locovals", "[checkpoints/locoval_traj_vel.pt]", "--figure", str(tmp_path / "bound.png")]
     r = bayes_bound.main(args)
     bound, cv = r["Bayes bound (latent state known)"], r["constant velocity"]
     assert bound["ADE"][0] < 0.8 * cv["ADE"][0] and bound["FDE"][0] < cv["FDE"][0]
     assert bound["ADE stander"][0] < 0.1                        # a stander's future is its place
-    assert r["ground truth"]["ADE"][0] == 0 and os.path.isfile(out + ".json")
+    assert r["ground truth"]["ADE"][0] == 0 and os.path.isfile(out + ".json") and (tmp_path / "bound.png").is_file()
     tracks = read_npz(os.path.join(REPO, "demo", "demo_tracks.npz"))
     tracks["root"] = tracks["root"] + 1.0                       # not the demo's paths any more
     np.savez(tmp_path / "moved.npz", **tracks)
