@@ -15,8 +15,10 @@ point that minimises the expected distance at each future step is their geometri
 so the ADE / FDE of m is a (Monte-Carlo) lower bound on the expected ADE / FDE of any predictor
 that sees only the observed frames: given the latent state the future does not depend on them.
 Each row is then scored by each LocoVal, and `LocoVal prefers the bound` is the share of windows
-(with a last pose, for the pose variant) whose bound point it scores above the predictor's: at
-0.5 its gradient says nothing about the gap between the two.
+(with a last pose, for the pose variant) whose bound point it scores above the predictor's, and
+`cos(its gradient, bound - row)` the mean cosine between the direction in which the score rises
+(the way L_E moves a prediction) and the way to the bound's point: near 0 (or a share near 0.5)
+the LocoVal says nothing about the gap between the two.
 
     python demo/bayes_bound.py --sweep-dir out/tables/demo_k1 --out results/demo_bound.md
 """
@@ -114,18 +116,26 @@ def figure(path, w, kinds, clouds, drawn, scores):
 
 
 def row_metrics(pred, w, kinds, locovals):
-    """ADE / FDE (overall and per kind), mean step speed and per-LocoVal scores of (W, 12, 2)."""
+    """ADE / FDE (overall and per kind) and mean step speed of predictions (W, 12, 2), and per
+    LocoVal their scores (W,) and the scores' gradients d score / d pred (W, 12, 2)."""
     d = np.linalg.norm(pred - w["pred"], axis=-1)                   # (W, 12)
     steps = np.diff(np.concatenate([w["obs"][:, -1:], pred], 1), axis=1)
     out = {"ADE": d.mean(), "FDE": d[:, -1].mean(), "speed": np.linalg.norm(steps, axis=-1).mean() * float(w["fps"])}
     out.update({f"ADE {k}": d[kinds == k].mean() for k in KINDS})
     obs, pose = torch.as_tensor(w["obs"]), torch.as_tensor(w["obs_pose"]) if "obs_pose" in w else None
     scores = {}
-    with torch.no_grad():
-        for name, lv in locovals.items():
-            scores[name] = score_predictions(lv, obs, torch.as_tensor(pred, dtype=torch.float32)[:, None],
-                                             float(w["fps"]), pose).numpy()[:, 0]
+    for name, lv in locovals.items():
+        x = torch.as_tensor(pred, dtype=torch.float32).requires_grad_(True)
+        s = score_predictions(lv, obs, x[:, None], float(w["fps"]), pose)[:, 0]    # (W,)
+        scores[name] = (s.detach().numpy(), torch.autograd.grad(s.sum(), x)[0].numpy())
     return out, scores
+
+
+def cosine(g, delta):
+    """(W,) cosine of two (W, 12, 2) directions; NaN where delta is zero."""
+    g, delta = g.reshape(len(g), -1), delta.reshape(len(delta), -1)
+    n = np.linalg.norm(g, axis=1) * np.linalg.norm(delta, axis=1)
+    return np.where(n > 1e-9, (g * delta).sum(1) / np.maximum(n, 1e-12), np.nan)
 
 
 def main(argv=None):
@@ -161,18 +171,22 @@ def main(argv=None):
         per = []
         for p in preds:
             m, s = row_metrics(p, w, kinds, locovals)
-            first.setdefault(name, s[cfg.locovals[0]])
+            first.setdefault(name, s[cfg.locovals[0]][0])
             for lv in locovals:
-                m[f"score {lv}"] = s[lv][keep].mean()
-                m[f"prefers bound {lv}"] = (bound_scores[lv] > s[lv])[keep].mean()
-                m[f"prefers truth {lv}"] = (truth_scores[lv] > s[lv])[keep].mean()
+                score, grad = s[lv]
+                m[f"score {lv}"] = score[keep].mean()
+                m[f"prefers bound {lv}"] = (bound_scores[lv][0] > score)[keep].mean()
+                m[f"prefers truth {lv}"] = (truth_scores[lv][0] > score)[keep].mean()
+                reference = name in ("ground truth", "Bayes bound (latent state known)")
+                m[f"towards bound {lv}"] = np.nan if reference else np.nanmean(cosine(grad, bound - p)[keep])
             per.append(m)
         results[name] = {k: [float(m[k]) for m in per] for k in per[0]}
-    ms = lambda v: f"{np.mean(v):.3f}" + (f" ± {np.std(v):.3f}" if len(v) > 1 else "")
+    ms = lambda v: "—" if np.isnan(v).all() else f"{np.mean(v):.3f}" + (f" ± {np.std(v):.3f}" if len(v) > 1 else "")
     cols = ["ADE", "FDE"] + [f"ADE {k}" for k in KINDS] + ["speed"] + [
-        f"{c} {lv}" for lv in locovals for c in ("score", "prefers bound", "prefers truth")]
+        f"{c} {lv}" for lv in locovals for c in ("score", "prefers bound", "prefers truth", "towards bound")]
     head = (["ADE", "FDE"] + [f"ADE {v} ({(kinds == k).sum()})" for k, v in KINDS.items()] + ["mean speed [m/s]"]
-            + [f"{c} ({lv})" for lv in locovals for c in ("mean LocoVal score", "LocoVal prefers the bound", "LocoVal prefers the truth")])
+            + [f"{c} ({lv})" for lv in locovals for c in ("mean LocoVal score", "LocoVal prefers the bound", "LocoVal prefers the truth",
+                                             "cos(its gradient, bound - row)")])
     lines = [f"{cfg.split.capitalize()} windows of `{cfg.data}` ({len(kinds)}; K = 1, 9 + 12 frames), Bayes bound from "
              f"{cfg.samples} futures per window; predictors from `{cfg.sweep_dir}` (mean ± std over seeds); LocoVal columns over "
              f"the {int(keep.sum())} windows with a last pose.", "",
