@@ -152,6 +152,7 @@ def main(argv=None):
     vel = w["obs"][:, -1] - w["obs"][:, -2]
     rows = {"ground truth": [w["pred"]], "Bayes bound (latent state known)": [bound],
             "constant velocity": [w["obs"][:, -1:] + vel[:, None] * np.arange(1, 13)[:, None]]}
+    seeds = {}                                  # the seed of each alpha row's first predictor
     if cfg.sweep_dir:
         table_json = os.path.join(cfg.sweep_dir, "table.json")
         try:
@@ -163,15 +164,16 @@ def main(argv=None):
             model = load_htp(r["checkpoint"])[0]
             if model.heads != 1:
                 raise DataError(f"{r['checkpoint']}: {model.heads} heads; the bound is of one prediction (K = 1)")
-            rows.setdefault(f"alpha = {r['alpha']:g}", []).append(predict(model, w, model.obs_frames)[:, 0])
-    results, bound_scores = {}, row_metrics(bound, w, kinds, locovals)[1]
-    truth_scores = row_metrics(w["pred"], w, kinds, locovals)[1]
-    first = {}                                  # per-window scores of each row's first predictor
+            name = f"alpha = {r['alpha']:g}"
+            rows.setdefault(name, []).append(predict(model, w, model.obs_frames)[:, 0])
+            seeds.setdefault(name, r["seed"])
+    measured = {name: [row_metrics(p, w, kinds, locovals) for p in preds] for name, preds in rows.items()}
+    bound_scores = measured["Bayes bound (latent state known)"][0][1]
+    truth_scores = measured["ground truth"][0][1]
+    results = {}
     for name, preds in rows.items():
         per = []
-        for p in preds:
-            m, s = row_metrics(p, w, kinds, locovals)
-            first.setdefault(name, s[cfg.locovals[0]][0])
+        for p, (m, s) in zip(preds, measured[name]):
             for lv in locovals:
                 score, grad = s[lv]
                 m[f"score {lv}"] = score[keep].mean()
@@ -198,10 +200,11 @@ def main(argv=None):
     atomic_write_text(cfg.out + ".json", json.dumps(results, indent=1))
     save_config(cfg, cfg.out)
     if cfg.figure:
-        alphas = [n for n in rows if n.startswith("alpha")]
+        alphas = list(seeds)
         names = ["ground truth", "Bayes bound (latent state known)"] + ([alphas[0], alphas[-1]] if alphas else [])
-        label = lambda n: n + (f" (seed {runs[0]['seed']})" if n.startswith("alpha") else "")
-        figure(cfg.figure, w, kinds, clouds, {label(n): rows[n][0] for n in names}, {label(n): first[n] for n in names})
+        label = lambda n: n + (f" (seed {seeds[n]})" if n in seeds else "")
+        figure(cfg.figure, w, kinds, clouds, {label(n): rows[n][0] for n in names},
+               {label(n): measured[n][0][1][cfg.locovals[0]][0] for n in names})
     print(table)
     return results
 
