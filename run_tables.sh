@@ -3,7 +3,7 @@
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
 #   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error (the generator's own path
 #                                 model from each person's latent state) beside the K = 1 sweep, and which of
-#                                 the two the pose LocoVal scores higher (needs `demo` first; ~1 min)
+#                                 the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
 #   bash run_tables.sh demo_ablations   meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
 #   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
 #                                 against the committed, the jagged-path and the hard-negative LocoVal:
