@@ -5,6 +5,10 @@
 #                                 model from each person's latent state) beside the K = 1 sweep, and which of
 #                                 the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
 #   bash run_tables.sh demo_ablations   meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
+#   bash run_tables.sh demo_small   the K = 1 sweep trained on the windows of PEOPLE (default 6 and 12) of the
+#                                 36 train-split people drawn with each of DRAWS (default 0), 2160 / n epochs
+#                                 (the full set's 60 epochs' steps); ~45 min per n and draw on one core
+#                                 (one PEOPLE / DRAWS each may go in parallel)
 #   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
 #                                 against the committed, the jagged-path and the hard-negative LocoVal:
 #                                 head speed and motion-primitive chi-square (needs `demo` first; ~1.5 h for ROUNDS=2)
@@ -46,6 +50,8 @@ LOCOVALS=${LOCOVALS:-checkpoints}       # eth_ucy_zero_shot / _emloco: the folde
 TAG=${TAG:-}                            # ... and a suffix of its run folders and results files (an experiment)
 MIN_SPEED=${MIN_SPEED:-0}               # eth_ucy_emloco: train_htp.py --emloco-min-speed (0 = the seed's loss)
 EXTRA_ALPHA=${EXTRA_ALPHA-$ALPHA}       # eth_ucy_emloco: the alpha also run at 3 seeds beside the chosen one (empty: none)
+PEOPLE=${PEOPLE:-6 12}                  # demo_small: the numbers of train-split people ...
+DRAWS=${DRAWS:-0}                       # ... and the seeds that draw them
 SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
 mkdir -p out/tables results
 
@@ -62,6 +68,16 @@ demo() {
 demo_bound() {
     [ -f out/tables/demo_k1/table.json ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
     $PY demo/bayes_bound.py --sweep-dir out/tables/demo_k1 --out results/demo_bound.md
+}
+
+demo_small() {
+    [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
+    for n in $PEOPLE; do for d in $DRAWS; do
+        $PY train_htp.py --config configs/htp_demo.yaml --train-people "$n" --train-people-seed "$d" \
+            --epochs $((2160 / n)) --alphas "$SWEEP" --seeds "[0, 1, 2]" \
+            --sweep-dir "out/tables/demo_small${n}_draw$d" --resume true
+        cp "out/tables/demo_small${n}_draw$d/table.md" "results/demo_small${n}_draw$d.md"
+    done; done
 }
 
 demo_ablations() {
@@ -241,6 +257,7 @@ EOF
 case "${1:-}" in
     demo) demo; readme ;;
     demo_bound) demo_bound; readme ;;
+    demo_small) demo_small; readme ;;
     demo_ablations) demo_ablations; readme ;;
     demo_exploit) demo_exploit; readme ;;
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
@@ -250,5 +267,5 @@ case "${1:-}" in
     cmu) cmu; readme ;;
     all) demo; demo_bound; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_small|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
 esac

@@ -22,6 +22,9 @@ Loss (seed A.2):  L = L_T + alpha * L_E
          Optional, not the seed's: `emloco_min_speed` > 0 leaves samples observed slower than it
          (|v_root0| in m/s) out of L_E: a LocoVal learned from a humanoid that cannot hold still
          (checkpoints/README.md) is no judge of a standing person's future.
+Data-size ablation, not the seed's: `train_people` n > 0 keeps the training windows of n people of
+the train split, drawn with `train_people_seed` (the same people for every run seed and alpha; the
+others stay as neighbours). Validation and test are unchanged.
 
 Masking during training (each off at 0; Social-Transmotion): modality level drops a sample's whole
 pose modality (the trajectory is always kept), keypoint level drops a joint in every frame, frame
@@ -61,6 +64,8 @@ class Config:
     loss: str = "min"                # K > 1: min (minMSE) | mean (meanMSE) over heads
     alpha: float = 0.0               # EmLoco weight
     emloco_min_speed: float = 0.0    # L_E only on samples observed at least this fast [m/s] (0 = all, seed)
+    train_people: int = 0            # train on the windows of this many train-split people (0 = all) ...
+    train_people_seed: int = 0       # ... drawn with this seed
     locoval: str = ""                # LocoVal checkpoint (needed for alpha > 0; scores val/test)
     lambda_: float = 0.8             # LocoVal filter threshold for the test metrics
     d_model: int = 64
@@ -86,7 +91,16 @@ class Config:
     sweep_dir: str = "out/htp_sweep"
 
 
-# ---------------------------------------------------------------- masks and losses
+# ---------------------------------------------------------------- data and masks
+def keep_people(w, n, seed, path):
+    """The windows of n of w's people, drawn with `seed` (`train_people`)."""
+    people = np.unique(w["person"])
+    if not 0 < n <= len(people):
+        raise DataError(f"{path}: train_people {n}, but its train split has {len(people)} people")
+    keep = np.isin(w["person"], np.random.default_rng(seed).choice(people, n, replace=False))
+    return {k: v[keep] if np.ndim(v) else v for k, v in w.items()}
+
+
 def training_masks(inp, cfg, gen):
     """Validity masks plus the four masking levels (True = token left out)."""
     m = validity_masks(inp)
@@ -178,6 +192,8 @@ def train(cfg):
     if not 2 <= obs_frames <= cfg.obs_len:
         raise DataError(f"obs_frames {cfg.obs_frames}: needs 2 <= obs_frames <= obs_len ({cfg.obs_len})")
     w = {s: load_windows(cfg.data, s, cfg.obs_len, cfg.pred_len, cfg.fps, cfg.format) for s in ("train", "val")}
+    if cfg.train_people:
+        w["train"] = keep_people(w["train"], cfg.train_people, cfg.train_people_seed, cfg.data)
     use_pose = cfg.use_pose and "obs_pose" in w["train"]
     locoval = None
     if cfg.locoval:
@@ -289,7 +305,8 @@ def sweep_table(cfg, runs):
     fkeys = ["ADE", "FDE"] + (["minADE", "minFDE"] if cfg.heads > 1 else []) + ["rejected_ADE", "rejected_FDE"]
     ms = lambda v: "—" if np.isnan(v).all() else f"{np.nanmean(v):.3f} ± {np.nanstd(v):.3f}"
     lines = [f"Test split of `{cfg.data}`, K = {cfg.heads}, obs {cfg.obs_frames or cfg.obs_len} frames, "
-             f"{cfg.epochs} epochs, seeds {list(cfg.seeds)} (mean ± std over seeds).", "",
+             + (f"training windows of {cfg.train_people} train-split people (draw {cfg.train_people_seed}), " if cfg.train_people else "")
+             + f"{cfg.epochs} epochs, seeds {list(cfg.seeds)} (mean ± std over seeds).", "",
              "| alpha | " + " | ".join(k.replace("score", "mean LocoVal score") for k in keys) + f" | validation {val_key} |",
              "|" + " --- |" * (len(keys) + 2)]
     for a in cfg.alphas:

@@ -133,6 +133,20 @@ def test_emloco_min_speed_leaves_slow_samples_out(data, tmp_path):
     assert not torch.allclose(loss, train_htp.emloco_loss(locoval, inp, pred, 2.5))
 
 
+def test_train_people_keeps_whole_people_the_same_for_every_seed(data):
+    w = load_windows(data, "train", 9, 12, 2.5)                    # people 0-5
+    kept = train_htp.keep_people(w, 2, 0, data)
+    people = np.unique(kept["person"])
+    assert len(people) == 2 and (kept["person"][:, None] == people).any(1).all()
+    assert len(kept["obs"]) == np.isin(w["person"], people).sum()  # every window of the kept people
+    assert all(len(v) == len(kept["obs"]) for v in kept.values() if np.ndim(v))
+    assert (np.unique(train_htp.keep_people(w, 2, 0, data)["person"]) == people).all()
+    draws = {tuple(np.unique(train_htp.keep_people(w, 2, s, data)["person"])) for s in range(5)}
+    assert len(draws) > 1                                          # the draw seed picks other people
+    with pytest.raises(DataError, match="train_people 7, but its train split has 6 people"):
+        train_htp.keep_people(w, 7, 0, data)
+
+
 def test_momentary_observation_uses_no_unseen_frame(data, tmp_path):
     from common.locoval import load_locoval
     locoval = load_locoval(_locoval(str(tmp_path / "lv.pt")))
