@@ -9,6 +9,9 @@
 #                                 36 train-split people drawn with each of DRAWS (default 0), 2160 / n epochs
 #                                 (the full set's 60 epochs' steps); ~45 min per n and draw on one core
 #                                 (one PEOPLE / DRAWS each may go in parallel)
+#   bash run_tables.sh demo_long    the K = 1 sweep of `demo` on the full training set, trained for EPOCHS
+#                                 (default 180) instead of 60: does the one head overfit then, and does
+#                                 EmLoco help it? (~9 min per run on one core, 9 runs)
 #   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
 #                                 against the committed, the jagged-path and the hard-negative LocoVal:
 #                                 head speed and motion-primitive chi-square (needs `demo` first; ~1.5 h for ROUNDS=2)
@@ -52,6 +55,7 @@ MIN_SPEED=${MIN_SPEED:-0}               # eth_ucy_emloco: train_htp.py --emloco-
 EXTRA_ALPHA=${EXTRA_ALPHA-$ALPHA}       # eth_ucy_emloco: the alpha also run at 3 seeds beside the chosen one (empty: none)
 PEOPLE=${PEOPLE:-6 12}                  # demo_small: the numbers of train-split people ...
 DRAWS=${DRAWS:-0}                       # ... and the seeds that draw them
+EPOCHS=${EPOCHS:-180}                   # demo_long: the epochs of its K = 1 sweep
 SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
 mkdir -p out/tables results
 
@@ -78,6 +82,13 @@ demo_small() {
             --sweep-dir "out/tables/demo_small${n}_draw$d" --resume true
         cp "out/tables/demo_small${n}_draw$d/table.md" "results/demo_small${n}_draw$d.md"
     done; done
+}
+
+demo_long() {
+    [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
+    $PY train_htp.py --config configs/htp_demo.yaml --epochs "$EPOCHS" --alphas "$SWEEP" --seeds "[0, 1, 2]" \
+        --sweep-dir "out/tables/demo_long$EPOCHS" --resume true
+    cp "out/tables/demo_long$EPOCHS/table.md" "results/demo_long$EPOCHS.md"
 }
 
 demo_ablations() {
@@ -258,6 +269,7 @@ case "${1:-}" in
     demo) demo; readme ;;
     demo_bound) demo_bound; readme ;;
     demo_small) demo_small; readme ;;
+    demo_long) demo_long; readme ;;
     demo_ablations) demo_ablations; readme ;;
     demo_exploit) demo_exploit; readme ;;
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
@@ -267,5 +279,5 @@ case "${1:-}" in
     cmu) cmu; readme ;;
     all) demo; demo_bound; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_small|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_small|demo_long|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
 esac
