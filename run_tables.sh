@@ -59,8 +59,12 @@ EPOCHS=${EPOCHS:-180}                   # demo_long: the epochs of its K = 1 swe
 SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
 mkdir -p out/tables results
 
-demo() {
+need_demo_data() {
     [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
+}
+
+demo() {
+    need_demo_data
     $PY train_htp.py --config configs/htp_demo.yaml --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k1 --resume true
     cp out/tables/demo_k1/table.md results/demo_alpha.md
@@ -75,7 +79,7 @@ demo_bound() {
 }
 
 demo_small() {
-    [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
+    need_demo_data
     for n in $PEOPLE; do for d in $DRAWS; do
         $PY train_htp.py --config configs/htp_demo.yaml --train-people "$n" --train-people-seed "$d" \
             --epochs $((2160 / n)) --alphas "$SWEEP" --seeds "[0, 1, 2]" \
@@ -85,14 +89,14 @@ demo_small() {
 }
 
 demo_long() {
-    [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
+    need_demo_data
     $PY train_htp.py --config configs/htp_demo.yaml --epochs "$EPOCHS" --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir "out/tables/demo_long$EPOCHS" --resume true
     cp "out/tables/demo_long$EPOCHS/table.md" "results/demo_long$EPOCHS.md"
 }
 
 demo_ablations() {
-    [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
+    need_demo_data
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --loss mean --alphas "[0, $ALPHA]" \
         --seeds "[0, 1, 2]" --sweep-dir out/tables/demo_k20_meanmse --resume true
     cp out/tables/demo_k20_meanmse/table.md results/demo_k20_meanmse.md
