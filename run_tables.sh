@@ -12,6 +12,10 @@
 #   bash run_tables.sh demo_long    the K = 1 sweep of `demo` on the full training set, trained for EPOCHS
 #                                 (default 180) instead of 60: does the one head overfit then, and does
 #                                 EmLoco help it? (~9 min per run on one core, 9 runs)
+#   bash run_tables.sh demo_grid    the K = 1 sweep of `demo` over a finer alpha grid (0, 0.03, 0.1, 0.3, 1, 3)
+#                                 at each of LRS (default the seed's learning rate 1e-4, and 1e-3, where the
+#                                 one head overfits the full set after ~30 epochs); ~3 min per run on one
+#                                 core, 18 runs per LR (one LRS each may go in parallel)
 #   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
 #                                 against the committed, the jagged-path and the hard-negative LocoVal:
 #                                 head speed and motion-primitive chi-square (needs `demo` first; ~1.5 h for ROUNDS=2)
@@ -56,6 +60,7 @@ EXTRA_ALPHA=${EXTRA_ALPHA-$ALPHA}       # eth_ucy_emloco: the alpha also run at 
 PEOPLE=${PEOPLE:-6 12}                  # demo_small: the numbers of train-split people ...
 DRAWS=${DRAWS:-0}                       # ... and the seeds that draw them
 EPOCHS=${EPOCHS:-180}                   # demo_long: the epochs of its K = 1 sweep
+LRS=${LRS:-1e-4 1e-3}                   # demo_grid: the learning rates of its sweeps
 SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
 mkdir -p out/tables results
 
@@ -93,6 +98,15 @@ demo_long() {
     $PY train_htp.py --config configs/htp_demo.yaml --epochs "$EPOCHS" --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir "out/tables/demo_long$EPOCHS" --resume true
     cp "out/tables/demo_long$EPOCHS/table.md" "results/demo_long$EPOCHS.md"
+}
+
+demo_grid() {
+    need_demo_data
+    for lr in $LRS; do
+        $PY train_htp.py --config configs/htp_demo.yaml --lr "$lr" --alphas "[0, 0.03, 0.1, 0.3, 1, 3]" \
+            --seeds "[0, 1, 2]" --sweep-dir "out/tables/demo_grid_lr$lr" --resume true
+        cp "out/tables/demo_grid_lr$lr/table.md" "results/demo_grid_lr$lr.md"
+    done
 }
 
 demo_ablations() {
@@ -274,6 +288,7 @@ case "${1:-}" in
     demo_bound) demo_bound; readme ;;
     demo_small) demo_small; readme ;;
     demo_long) demo_long; readme ;;
+    demo_grid) demo_grid; readme ;;
     demo_ablations) demo_ablations; readme ;;
     demo_exploit) demo_exploit; readme ;;
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
@@ -283,5 +298,5 @@ case "${1:-}" in
     cmu) cmu; readme ;;
     all) demo; demo_bound; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_small|demo_long|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
 esac
