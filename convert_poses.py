@@ -50,18 +50,18 @@ class Config:
     split: str = ""                       # split for sources that carry none ('' = from folder)
     scene_splits: tuple = ()              # "scene=split" items: those scenes' rows get that split
                                           # (e.g. held-out clips of a folder of BVH files)
-    out: str = "out/demo_poses.npz"
-    swap_fix: bool = True
+    out: str = "out/demo_poses.npz"       # the converted poses .npz (schema POSES; + .report.json)
+    swap_fix: bool = True                 # fix left/right swaps (steps 2a-2c)
     swap_margin: float = 0.1              # m: a limb is swapped when its children lie this far on
                                           # the wrong side, summed over the chain (step 2a)
     beta: float = 1.0                     # cost of a 180 deg facing flip between frames (step 2c)
     min_speed: float = 0.2                # m/s under which the walking direction is no cue
-    fit_iters: int = 400
-    lr: float = 0.02
-    w_derived: float = 0.05
-    lambda_rot: float = 1e-4
-    lambda_off: float = 1e-2
-    seed: int = 0
+    fit_iters: int = 400                  # Adam iterations of the SMPL-24 skeleton fit (step 4)
+    lr: float = 0.02                      # Adam learning rate of the fit
+    w_derived: float = 0.05               # fit weight w_j of joints derived from others (1 for measured)
+    lambda_rot: float = 1e-4              # fit penalty on joint rotations away from the rest pose
+    lambda_off: float = 1e-2              # fit penalty on bone offsets away from their initial values [1/m^2]
+    seed: int = 0                         # random seed
 
 
 # ---------------------------------------------------------------- 2. left/right swap fix

@@ -37,17 +37,17 @@ FILTERS = ("rule", "consistency", "action")
 
 @dataclasses.dataclass
 class Config:
-    input: str = "out/demo_poses.npz"
-    out: str = "out/demo_poses_filtered.npz"
+    input: str = "out/demo_poses.npz"         # poses .npz to filter (convert_poses.py output)
+    out: str = "out/demo_poses_filtered.npz"  # the filtered poses .npz (+ .report.json, .config.yaml)
     figure: str = "out/demo_filter_pca.png"   # '' = no figure
-    filters: tuple = FILTERS
+    filters: tuple = FILTERS                  # the filters to apply: rule, consistency, action
     actions: str = "demo/demo_actions.csv"    # '' = use the file's own action column, if any
-    locomotion_actions: tuple = ("walking", "standing", "running", "jogging")
-    rule_margin: float = 0.1
-    window: int = 5
-    z_threshold: float = 2.0
-    min_joints: int = 3
-    seed: int = 0
+    locomotion_actions: tuple = ("walking", "standing", "running", "jogging")  # action labels kept
+    rule_margin: float = 0.1                  # m: "above" in the rule filter means by at least this
+    window: int = 5                           # frames of the consistency filter's centred moving average
+    z_threshold: float = 2.0                  # a joint is inconsistent above this z-score
+    min_joints: int = 3                       # a pose is removed when this many joints are inconsistent
+    seed: int = 0                             # random seed (the PCA figure's subsample)
 
 
 def rule_filter(pose, m):

@@ -1,47 +1,40 @@
 #!/usr/bin/env bash
-# The README's result tables, each from its own command (outputs in out/tables/, tables in results/).
+# The README's result tables, each from its own command. Runs and their outputs go to out/tables/;
+# the final tables to $RESULTS (default out/results/, so that no run changes a tracked file;
+# RESULTS=results writes the committed copies and splices them into README.md).
+#   bash run_tables.sh humanoid   the committed humanoid on the four test case files (generated paths,
+#                                 ETH/UCY test futures, standing, x4 speed): success, falls, error (~4 min)
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
-#   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error (the generator's own path
-#                                 model from each person's latent state) beside the K = 1 sweep, and which of
-#                                 the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
-#   bash run_tables.sh demo_ablations   meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
-#   bash run_tables.sh demo_small   the K = 1 sweep trained on the windows of PEOPLE (default 6 and 12) of the
-#                                 36 train-split people drawn with each of DRAWS (default 0), 2160 / n epochs
-#                                 (the full set's 60 epochs' steps); ~45 min per n and draw on one core
-#                                 (one PEOPLE / DRAWS each may go in parallel)
-#   bash run_tables.sh demo_long    the K = 1 sweep of `demo` on the full training set, trained for EPOCHS
-#                                 (default 180) instead of 60: does the one head overfit then, and does
-#                                 EmLoco help it? (~9 min per run on one core, 9 runs)
-#   bash run_tables.sh demo_grid    the K = 1 sweep of `demo` over a finer alpha grid (0, 0.03, 0.1, 0.3, 1, 3)
-#                                 at each of LRS (default the seed's learning rate 1e-4, and 1e-3, where the
-#                                 one head overfits the full set after ~30 epochs); ~3 min per run on one
-#                                 core, 18 runs per LR (one LRS each may go in parallel)
-#   bash run_tables.sh demo_exploit   does EmLoco exploit the LocoVal? K = 20 demo predictors trained
-#                                 against the committed, the jagged-path and the hard-negative LocoVal:
-#                                 head speed and motion-primitive chi-square (needs `demo` first; ~1.5 h for ROUNDS=2)
+#   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error beside the K = 1 sweep,
+#                                 and which of the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
 #                                 leave-one-out split (alpha = 0); LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
 #                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
-#                                 out/tables/eth_ucy_emloco_x_<scene>, results/eth_ucy_*_x_<scene>.md;
+#                                 out/tables/eth_ucy_emloco_x_<scene> (an experiment: tables in out/tables/);
 #                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py);
 #                                 EXTRA_ALPHA= (empty): no alpha = $ALPHA runs beside the chosen alpha
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
-#   bash run_tables.sh eth_ucy_ensemble   experiment: zara1 / hotel EmLoco predictors trained against a
-#                                 mean of five LocoVals (seeds 0-4; after eth_ucy_emloco; ~1 h)
 #   bash run_tables.sh cmu        AMASS-style mocap (seed B.1 / Table 8) on the CMU clips: 30 fps,
 #                                 12 + 30 frames, 20 heads, EmLoco vs alpha = 0 with the filter, 3 seeds
-#   bash run_tables.sh readme     copy results/*.md into README.md between its table markers
-# (demo and eth_ucy end with `readme` too, so the README always shows what the commands wrote)
-# lambda_: the seed's 0.75 / 0.8 / 0.85, and 0.5 / 0.4, in the range our LocoVal's scores take
-# (checkpoints/README.md: the humanoid it learned from follows real paths with plausibility ~0.45).
+#   bash run_tables.sh benchmarks   benchmarks/bench_*.py, side by side in one run (~5 min)
+#   bash run_tables.sh readme     splice $RESULTS/*.md into README.md (RESULTS=results) or out/README.md
+#   bash run_tables.sh all        every final table above
+# Experiments (docs/experiments.md; their tables go to out/tables/<name>.md, never to results/):
+#   demo_small    the K = 1 sweep trained on the windows of PEOPLE (default 6 and 12) of the 36 train-split
+#                 people drawn with each of DRAWS (default 0), 2160 / n epochs (~45 min per n and draw)
+#   demo_long     the K = 1 sweep of `demo` trained for EPOCHS (default 180) instead of 60 (~9 min per run)
+#   demo_grid     the K = 1 sweep over alpha 0, 0.03, 0.1, 0.3, 1, 3 at each of LRS (default 1e-4 1e-3)
+#   demo_ablations  meanMSE vs minMSE (K = 20) and momentary observation (2 frames)
+#   demo_exploit  K = 20 demo predictors trained against the committed, the jagged-path and the
+#                 hard-negative LocoVals: head speed and motion-primitive chi-square (~1.5 h for ROUNDS=2)
+#   eth_ucy_ensemble  zara1 / hotel EmLoco predictors trained against a mean of five LocoVals (~1 h)
+# lambda_: the seed's 0.75 / 0.8 / 0.85, and 0.5 / 0.4, in the range our LocoVal's scores take.
 # Every HTP run resumes (--resume true): a finished run is picked up as it is, so rerunning a table
 # after a change retrains only what was deleted; an EmLoco run (alpha > 0) trained against another
 # LocoVal than the one named stops with a message (delete it to retrain; alpha = 0 never reads it).
-# The experiments' own LocoVals (out/locoval_jagged, _hard<r>, _ensemble) are trained only when
-# missing: their bytes record the checkout's path, so a retrain elsewhere has another sha256 even
-# with the same weights, and would stop the EmLoco runs trained against them from resuming.
+# The experiments' own LocoVals (out/locoval_jagged, _hard<r>, _ensemble) are trained only when missing.
 # ETH/UCY is read from $ETH_UCY (default ../shared/data/eth_ucy). Needs the committed LocoVal
 # checkpoints (checkpoints/locoval_*.pt) and, for demo, out/demo_poses_filtered.npz (run_all.sh).
 set -euo pipefail
@@ -49,6 +42,7 @@ cd "$(dirname "$0")"
 PY=${PYTHON:-python}
 ETH_UCY=${ETH_UCY:-../shared/data/eth_ucy}
 CMU_MOCAP=${CMU_MOCAP:-../shared/data/cmu_mocap}
+RESULTS=${RESULTS:-out/results}         # where the final tables go (results = the committed copies)
 ALPHA=${ALPHA:-1}                       # the chosen EmLoco weight (see results/demo_alpha.md)
 ROUNDS=${ROUNDS:-4}                     # demo_exploit: hard-negative rounds
 SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot: the seeds trained (one predictor per seed and split)
@@ -62,7 +56,39 @@ DRAWS=${DRAWS:-0}                       # ... and the seeds that draw them
 EPOCHS=${EPOCHS:-180}                   # demo_long: the epochs of its K = 1 sweep
 LRS=${LRS:-1e-4 1e-3}                   # demo_grid: the learning rates of its sweeps
 SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
-mkdir -p out/tables results
+mkdir -p out/tables "$RESULTS"
+
+results_dir() {   # an experiment (TAG set) keeps its tables in out/tables/
+    if [ -n "$TAG" ]; then echo out/tables; else echo "$RESULTS"; fi
+}
+
+humanoid() {   # the humanoid's table: the four test case files of checkpoints/README.md
+    local d=out/tables/humanoid files=() c
+    mkdir -p $d
+    $PY evaluate.py cases --source generator --n 200 --seed 101 --out $d/cases_generator.npz
+    $PY evaluate.py cases --source eth_ucy --data "$ETH_UCY" --max-per-scene 150 --seed 102 --out $d/cases_eth_ucy_test.npz
+    $PY evaluate.py cases --source generator --n 100 --speed-min 0 --speed-max 0.2 --seed 103 --out $d/cases_standing.npz
+    $PY evaluate.py cases --source generator --n 100 --seed 104 --scale 4 --out $d/cases_fast4x.npz
+    for c in generator eth_ucy_test standing fast4x; do
+        local film=-1
+        case $c in generator|standing) film=0 ;; esac     # films of case 0: a generated path, a stander
+        $PY evaluate.py locomotion --checkpoint checkpoints/locomotion.pt --cases $d/cases_$c.npz --out $d/loco_$c.npz --film $film
+        files+=("$d/loco_$c.npz.summary.json")
+    done
+    mkdir -p "$RESULTS/figures"
+    cp $d/loco_generator.npz.film.png "$RESULTS/figures/humanoid_generator_film.png"
+    cp $d/loco_standing.npz.film.png "$RESULTS/figures/humanoid_standing_film.png"
+    $PY evaluate.py table --kind locomotion --row-label "case file" --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
+        --names "[generated paths 0.3-2 m/s, ETH/UCY test futures, standing (< 0.2 m/s), x4 speed]" \
+        --out "$RESULTS/humanoid.md" --title "checkpoints/locomotion.pt, 4.8 s rollouts (success: no fall and mean error <= 0.3 m)"
+}
+
+benchmarks() {   # each benchmark measures its settings side by side in one run
+    need_demo_data
+    { $PY benchmarks/bench_htp.py; echo; $PY benchmarks/bench_locoval.py; echo; $PY benchmarks/bench_locomotion.py; } \
+        > out/tables/benchmarks.md
+    cp out/tables/benchmarks.md "$RESULTS/benchmarks.md"
+}
 
 need_demo_data() {
     [ -f out/demo_poses_filtered.npz ] || { echo "run_tables: run bash run_all.sh first (out/demo_poses_filtered.npz)"; exit 1; }
@@ -72,15 +98,15 @@ demo() {
     need_demo_data
     $PY train_htp.py --config configs/htp_demo.yaml --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k1 --resume true
-    cp out/tables/demo_k1/table.md results/demo_alpha.md
+    cp out/tables/demo_k1/table.md "$RESULTS/demo_alpha.md"
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k20 --resume true
-    cp out/tables/demo_k20/table.md results/demo_k20.md
+    cp out/tables/demo_k20/table.md "$RESULTS/demo_k20.md"
 }
 
 demo_bound() {
     [ -f out/tables/demo_k1/table.json ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
-    $PY demo/bayes_bound.py --sweep-dir out/tables/demo_k1 --out results/demo_bound.md
+    $PY demo/bayes_bound.py --sweep-dir out/tables/demo_k1 --out "$RESULTS/demo_bound.md"
 }
 
 demo_small() {
@@ -89,7 +115,7 @@ demo_small() {
         $PY train_htp.py --config configs/htp_demo.yaml --train-people "$n" --train-people-seed "$d" \
             --epochs $((2160 / n)) --alphas "$SWEEP" --seeds "[0, 1, 2]" \
             --sweep-dir "out/tables/demo_small${n}_draw$d" --resume true
-        cp "out/tables/demo_small${n}_draw$d/table.md" "results/demo_small${n}_draw$d.md"
+        cp "out/tables/demo_small${n}_draw$d/table.md" "out/tables/demo_small${n}_draw$d.md"
     done; done
 }
 
@@ -97,7 +123,7 @@ demo_long() {
     need_demo_data
     $PY train_htp.py --config configs/htp_demo.yaml --epochs "$EPOCHS" --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir "out/tables/demo_long$EPOCHS" --resume true
-    cp "out/tables/demo_long$EPOCHS/table.md" "results/demo_long$EPOCHS.md"
+    cp "out/tables/demo_long$EPOCHS/table.md" "out/tables/demo_long$EPOCHS.md"
 }
 
 demo_grid() {
@@ -105,7 +131,7 @@ demo_grid() {
     for lr in $LRS; do
         $PY train_htp.py --config configs/htp_demo.yaml --lr "$lr" --alphas "[0, 0.03, 0.1, 0.3, 1, 3]" \
             --seeds "[0, 1, 2]" --sweep-dir "out/tables/demo_grid_lr$lr" --resume true
-        cp "out/tables/demo_grid_lr$lr/table.md" "results/demo_grid_lr$lr.md"
+        cp "out/tables/demo_grid_lr$lr/table.md" "out/tables/demo_grid_lr$lr.md"
     done
 }
 
@@ -113,10 +139,10 @@ demo_ablations() {
     need_demo_data
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --loss mean --alphas "[0, $ALPHA]" \
         --seeds "[0, 1, 2]" --sweep-dir out/tables/demo_k20_meanmse --resume true
-    cp out/tables/demo_k20_meanmse/table.md results/demo_k20_meanmse.md
+    cp out/tables/demo_k20_meanmse/table.md out/tables/demo_k20_meanmse.md
     $PY train_htp.py --config configs/htp_demo.yaml --obs-frames 2 --alphas "[0, $ALPHA]" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_momentary --resume true
-    cp out/tables/demo_momentary/table.md results/demo_momentary.md
+    cp out/tables/demo_momentary/table.md out/tables/demo_momentary.md
 }
 
 # motion_tables OUT TITLE "LABEL:LOCOVAL ..." "NAME:BASE" ...: the test predictions of each run
@@ -173,7 +199,7 @@ demo_exploit() {
         "Demo test split, K = 20, 60 epochs, seeds 0-2; mean LocoVal score by the %s pose LocoVal" \
         "committed:checkpoints/locoval_traj_vel_pose.pt $last:out/locoval_$last/locoval_traj_vel_pose.pt" "${runs[@]}"
     { cat out/tables/demo_exploit_committed.md; echo; echo "The same predictors scored by the last (round $ROUNDS) hard-negative LocoVal:"; echo;
-      grep '^|' "out/tables/demo_exploit_$last.md"; } > results/demo_exploit.md
+      grep '^|' "out/tables/demo_exploit_$last.md"; } > out/tables/demo_exploit.md
 }
 
 check_eth_ucy() {
@@ -206,7 +232,7 @@ eth_ucy_zero_shot() {
         done
     done
     local IFS=,
-    $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out "results/eth_ucy_zero_shot$TAG.md" \
+    $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out "$(results_dir)/eth_ucy_zero_shot$TAG.md" \
         --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal ($LOCOVALS); mean ± std over seeds ${SEEDS_TABLE:-$SEEDS}"
 }
 
@@ -215,12 +241,12 @@ eth_ucy_emloco() {
     local scene
     for scene in $SCENES; do
         local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen
-        # alpha chosen on the validation split: seed 0 of each alpha (results/eth_ucy_alpha_<scene>.md),
+        # alpha chosen on the validation split: seed 0 of each alpha (out/tables/eth_ucy_alpha_<scene>.md),
         # the alpha > 0 of lowest validation minADE, then 3 seeds of alpha = 0, it and $EXTRA_ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0, 0.03, 0.1, 0.3${EXTRA_ALPHA:+, $EXTRA_ALPHA}]" --seeds "[0]" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
-        cp "$dir/table.md" "results/eth_ucy_alpha${TAG}_$scene.md"
+        cp "$dir/table.md" "out/tables/eth_ucy_alpha${TAG}_$scene.md"
         chosen=$($PY -c 'import json, sys; runs = [r for r in json.load(open(sys.argv[1]))["runs"] if r["alpha"] > 0]
 print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
         echo "run_tables: $scene: alpha = $chosen chosen on validation"
@@ -231,9 +257,9 @@ print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[$alphas]" --seeds "[0, 1, 2]" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
-        cp "$dir/table.md" "results/eth_ucy_emloco${TAG}_$scene.md"
+        cp "$dir/table.md" "$(results_dir)/eth_ucy_emloco${TAG}_$scene.md"
         # head speed and motion primitives of the same checkpoints (is the gain an exploit?)
-        motion_tables "results/eth_ucy_emloco${TAG}_${scene}_motion.md" \
+        motion_tables "$(results_dir)/eth_ucy_emloco${TAG}_${scene}_motion.md" \
             "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s LocoVal" \
             "traj_vel:$LOCOVALS/locoval_traj_vel.pt" "${runs[@]}"
     done
@@ -251,7 +277,7 @@ eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (aft
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval out/locoval_ensemble/locoval_traj_vel.pt --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
             --sweep-dir "$dir" --resume true
-        motion_tables "results/eth_ucy_ensemble_${scene}_%s.md" \
+        motion_tables "out/tables/eth_ucy_ensemble_${scene}_%s.md" \
             "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s traj_vel LocoVal" \
             "committed:checkpoints/locoval_traj_vel.pt ensemble:out/locoval_ensemble/locoval_traj_vel.pt" \
             "alpha = 0:$ref/alpha0" "alpha = $ALPHA (committed LocoVal):$ref/alpha$ALPHA" \
@@ -265,38 +291,44 @@ cmu() {
     # window of 35_17 are long enough for a 1.4 s window; the 16_41 and 09_01 clips are not)
     $PY convert_poses.py --input "$CMU_MOCAP" --scene-splits "[16_27=test, 02_03=val]" --out out/cmu_poses.npz
     $PY train_htp.py --config configs/htp_cmu.yaml --alphas "$SWEEP" --seeds "[0, 1, 2]" --sweep-dir out/tables/cmu --resume true
-    cp out/tables/cmu/table.md results/cmu_mocap.md
+    cp out/tables/cmu/table.md "$RESULTS/cmu_mocap.md"
 }
 
-readme() {   # README.md: the text between <!-- table:NAME --> and <!-- /table:NAME --> = results/NAME.md
-    $PY - <<'EOF'
+readme() {   # the text between <!-- table:NAME --> and <!-- /table:NAME --> = $RESULTS/NAME.md
+    local target=out/README.md
+    [ "$RESULTS" = results ] && target=README.md
+    RESULTS="$RESULTS" TARGET="$target" $PY - <<'EOF'
 import glob, os, re
+results, target = os.environ["RESULTS"], os.environ["TARGET"]
 text = open("README.md").read()
-for path in sorted(glob.glob("results/*.md")) + ["checkpoints/locoval_report.md"]:
+for path in sorted(glob.glob(f"{results}/*.md")) + ["checkpoints/locoval_report.md"]:
     name = os.path.splitext(os.path.basename(path))[0]
     start, end = f"<!-- table:{name} -->", f"<!-- /table:{name} -->"
     if start in text:
         body = open(path).read().strip()
         text = re.sub(re.escape(start) + ".*?" + re.escape(end), lambda m: f"{start}\n{body}\n{end}", text, flags=re.S)
-open("README.md.tmp", "w").write(text)
-os.replace("README.md.tmp", "README.md")
+open(target + ".tmp", "w").write(text)
+os.replace(target + ".tmp", target)
+print(f"run_tables: the tables of {results}/ spliced into {target}")
 EOF
 }
 
 case "${1:-}" in
+    humanoid) humanoid; readme ;;
     demo) demo; readme ;;
     demo_bound) demo_bound; readme ;;
-    demo_small) demo_small; readme ;;
-    demo_long) demo_long; readme ;;
-    demo_grid) demo_grid; readme ;;
-    demo_ablations) demo_ablations; readme ;;
-    demo_exploit) demo_exploit; readme ;;
+    demo_small) demo_small ;;
+    demo_long) demo_long ;;
+    demo_grid) demo_grid ;;
+    demo_ablations) demo_ablations ;;
+    demo_exploit) demo_exploit ;;
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
     eth_ucy_emloco) eth_ucy_emloco; readme ;;
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
-    eth_ucy_ensemble) eth_ucy_ensemble; readme ;;
+    eth_ucy_ensemble) eth_ucy_ensemble ;;
     cmu) cmu; readme ;;
-    all) demo; demo_bound; demo_ablations; eth_ucy_zero_shot; eth_ucy_emloco; cmu; readme ;;
+    benchmarks) benchmarks; readme ;;
+    all) humanoid; demo; demo_bound; eth_ucy_zero_shot; eth_ucy_emloco; cmu; benchmarks; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {demo|demo_bound|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_ensemble|cmu|all|readme}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {humanoid|demo|demo_bound|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble}"; exit 2 ;;
 esac

@@ -44,20 +44,23 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-import evaluate
 from common.config import load_config, save_config
 from common.htp import build_model, load_windows, make_inputs, predict, rotate_inputs, validity_masks
 from common.io import DataError, atomic_torch_save, atomic_write_text, file_digest, load_torch, seed_everything
 from common.locoval import load_locoval, observed_velocity, score_predictions
+from common.metrics import filter_report, trajectory_metrics
+
+
+SATURATED = 0.01     # a LocoVal score within this of 0 or 1 passes almost no gradient (sigmoid' ~ 0)
 
 
 @dataclasses.dataclass
 class Config:
-    data: str = "out/demo_poses_filtered.npz"
-    format: str = "auto"
+    data: str = "out/demo_poses_filtered.npz"  # tracks/poses .npz with splits, or a leave-one-out ETH/UCY folder
+    format: str = "auto"             # the data's format (common/readers.py read_source; auto = by extension)
     obs_len: int = 9                 # observed frames of a window (8 for ETH/UCY)
     pred_len: int = 12               # predicted frames (4.8 s at 2.5 fps)
-    fps: float = 2.5
+    fps: float = 2.5                 # frame rate of the windows [Hz]
     obs_frames: int = 0              # frames the predictor sees (0 = obs_len; 2 = momentary)
     use_pose: bool = True            # pose tokens when the data has poses
     heads: int = 1                   # K futures
@@ -68,27 +71,27 @@ class Config:
     train_people_seed: int = 0       # ... drawn with this seed
     locoval: str = ""                # LocoVal checkpoint (needed for alpha > 0; scores val/test)
     lambda_: float = 0.8             # LocoVal filter threshold for the test metrics
-    d_model: int = 64
+    d_model: int = 64                # transformer width
     layers: int = 2                  # cross-modality transformer
-    social_layers: int = 2
-    attn_heads: int = 4
+    social_layers: int = 2           # social transformer (across people)
+    attn_heads: int = 4              # attention heads per layer
     dropout: float = 0.0             # the masking regularises; dropout doubles a CPU step
-    p_modality: float = 0.1
-    p_keypoint: float = 0.1
-    p_frame: float = 0.1
-    p_location: float = 0.1
-    rotate: bool = True
-    epochs: int = 60
-    batch: int = 64
-    lr: float = 1e-4                 # seed
-    grad_clip: float = 1.0
+    p_modality: float = 0.1          # training masks: probability of hiding a whole modality (pose) ...
+    p_keypoint: float = 0.1          # ... a keypoint ...
+    p_frame: float = 0.1             # ... a frame ...
+    p_location: float = 0.1          # ... an observed location
+    rotate: bool = True              # random rotation of each training scene about the vertical
+    epochs: int = 60                 # passes over the training windows
+    batch: int = 64                  # windows per step
+    lr: float = 1e-4                 # Adam learning rate (the seed's)
+    grad_clip: float = 1.0           # gradient norm clip
     device: str = "auto"             # auto | cpu | cuda
-    out: str = "out/htp.pt"
-    resume: bool = False
-    seed: int = 0
+    out: str = "out/htp.pt"          # checkpoint (+ .csv per epoch, .config.yaml, .resume.pt)
+    resume: bool = False             # continue from <out>.resume.pt (a finished run is kept)
+    seed: int = 0                    # random seed (initialisation, batches, masks)
     alphas: tuple = ()               # sweep: train every (alpha, seed) and write a table
-    seeds: tuple = (0, 1, 2)
-    sweep_dir: str = "out/htp_sweep"
+    seeds: tuple = (0, 1, 2)         # sweep: the seeds of every alpha
+    sweep_dir: str = "out/htp_sweep" # sweep: folder of its runs and table.md / table.json
 
 
 # ---------------------------------------------------------------- data and masks
@@ -127,18 +130,21 @@ def displacement_loss(pred, gt, kind):
 
 
 def emloco_loss(locoval, inp, pred, fps, min_speed=0.0):
-    """mean over heads and batch of (LocoVal - 1)^2; pose variant: samples with a last pose only;
-    min_speed > 0: samples whose v_root0 (last two observed positions) is at least that fast only."""
+    """L_E = mean over heads and batch of (LocoVal - 1)^2; pose variant: samples with a last pose
+    only; min_speed > 0: samples whose v_root0 (last two observed positions) is at least that fast
+    only. -> (L_E, the share of those heads' scores that are saturated)."""
     pose = inp["pose"] if locoval.variant == "traj_vel_pose" else None
     s = score_predictions(locoval, inp["obs"], pred, fps, pose)  # (B, K)
-    if pose is None and min_speed <= 0:
-        return ((s - 1) ** 2).mean()
     w = torch.ones(s.shape[0], dtype=s.dtype, device=s.device)   # (B,) samples in L_E
     if pose is not None:
         w = w * inp["pose_valid"][:, -1].to(s.dtype)
     if min_speed > 0:
         w = w * (observed_velocity(inp["obs"], fps).norm(dim=-1) >= min_speed).to(s.dtype)
-    return (w[:, None] * (s - 1) ** 2).sum() / (w.sum() * s.shape[1]).clamp_min(1)
+    saturated = ((s.detach() < SATURATED) | (s.detach() > 1 - SATURATED)).to(s.dtype)
+    share = float((w[:, None] * saturated).sum() / (w.sum() * s.shape[1]).clamp_min(1))
+    if pose is None and min_speed <= 0:
+        return ((s - 1) ** 2).mean(), share
+    return (w[:, None] * (s - 1) ** 2).sum() / (w.sum() * s.shape[1]).clamp_min(1), share
 
 
 # ---------------------------------------------------------------- distributed
@@ -164,7 +170,7 @@ def split_metrics(model, w, cfg, locoval=None):
     predictions (W, K, Tp, 2); scores (W, K) or None)."""
     obs_frames = cfg.obs_frames or cfg.obs_len
     pred = predict(model, w, obs_frames)                          # (W, K, Tp, 2)
-    out = evaluate.trajectory_metrics(pred, w["pred"])
+    out = trajectory_metrics(pred, w["pred"])
     if locoval is not None:
         t = lambda a: torch.as_tensor(a, dtype=torch.float32)
         pose = t(w["obs_pose"][:, -obs_frames:]) if "obs_pose" in w else None
@@ -225,13 +231,15 @@ def train(cfg):
     net = torch.nn.parallel.DistributedDataParallel(model) if world > 1 else model
 
     n = len(w["train"]["obs"])
-    header = ["epoch", "loss", "L_T", "L_E", "val_ADE", "val_FDE", "val_minADE", "val_minFDE", "val_score", "seconds"]
-    for epoch in tqdm(range(start, cfg.epochs), desc=f"HTP alpha={cfg.alpha:g} seed={cfg.seed}",
-                      disable=rank != 0, initial=start, total=cfg.epochs):
+    header = ["epoch", "loss", "L_T", "L_E", "L_E_saturated", "val_ADE", "val_FDE", "val_minADE", "val_minFDE",
+              "val_score", "seconds"]
+    bar = tqdm(range(start, cfg.epochs), desc=f"HTP alpha={cfg.alpha:g} seed={cfg.seed}",
+               disable=rank != 0, initial=start, total=cfg.epochs)
+    for epoch in bar:
         t0 = time.time()
         net.train()
         perm = torch.randperm(n, generator=gen)[rank::world]       # each rank its share
-        sums = np.zeros(3)
+        sums = np.zeros(4)                                        # loss, L_T, L_E, saturated share
         batches = perm.split(cfg.batch)
         for idx in batches:
             inp = {k: v.to(device) for k, v in make_inputs(w["train"], idx.numpy(), obs_frames, use_pose).items()}
@@ -239,12 +247,13 @@ def train(cfg):
                 inp = rotate_inputs(inp, torch.rand(len(idx), generator=gen).to(device) * 2 * np.pi)
             pred = net(inp, training_masks(inp, cfg, gen))         # (B, K, Tp, 2)
             l_t = displacement_loss(pred, inp["gt"], cfg.loss)
-            l_e = emloco_loss(locoval, inp, pred, cfg.fps, cfg.emloco_min_speed) if cfg.alpha > 0 else torch.zeros(())
+            l_e, saturated = (emloco_loss(locoval, inp, pred, cfg.fps, cfg.emloco_min_speed) if cfg.alpha > 0
+                              else (torch.zeros(()), float("nan")))
             loss = l_t + cfg.alpha * l_e
             opt.zero_grad(); loss.backward()
             torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
             opt.step()
-            sums += [loss.item(), l_t.item(), l_e.item()]
+            sums += [loss.item(), l_t.item(), l_e.item(), saturated]
         model.eval()
         val = split_metrics(model, w["val"], model_cfg, locoval)[0]
         key = val[selection_metric(cfg)]
@@ -253,6 +262,8 @@ def train(cfg):
         rows.append([epoch + 1, *[round(float(x), 5) for x in sums / len(batches)],
                      *[round(val[k], 5) for k in ("ADE", "FDE", "minADE", "minFDE")], round(val.get("score", float("nan")), 5),
                      round(time.time() - t0, 2)])
+        if cfg.alpha > 0:       # where the LocoVal saturates, L_E pushes no head (e.g. out-of-range poses)
+            bar.set_postfix(L_E_saturated=f"{sums[3] / len(batches):.1%}")
         if rank == 0:
             atomic_torch_save({"kind": "htp_resume", "model": model.state_dict(), "opt": opt.state_dict(),
                                "gen": gen.get_state(), "torch_rng": torch.get_rng_state(), "epoch": epoch + 1,
@@ -274,7 +285,7 @@ def test_metrics(model, model_cfg, locoval):
     w = load_windows(model_cfg.data, "test", model_cfg.obs_len, model_cfg.pred_len, model_cfg.fps, model_cfg.format)
     out, pred, scores = split_metrics(model, w, model_cfg, locoval)
     if scores is not None:
-        out["filter"] = evaluate.filter_report(pred.astype(np.float64), w["pred"].astype(np.float64), scores, model_cfg.lambda_)
+        out["filter"] = filter_report(pred.astype(np.float64), w["pred"].astype(np.float64), scores, model_cfg.lambda_)
     return out
 
 

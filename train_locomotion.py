@@ -2,7 +2,7 @@
 
 Reads   the DeepMimic walk policy shipped in pybullet_data (TensorFlow bundle, read in pure
         Python) for the warm start; the shipped mocap clips for initial states and style.
-Writes  <out> (checkpoints/locomotion.pt)   the policy + config (what evaluate.py loads), atomically,
+Writes  <out> (out/locomotion.pt)           the policy + config (what evaluate.py loads), atomically,
                                             each iteration (with `ema`: the weights' moving average)
         <out>.resume.pt                     the trained policy + optimiser states, for --resume
         <out>.csv                           one row per iteration: samples/s, episode length,
@@ -13,26 +13,27 @@ Environment (common/humanoid.py): the PyBullet DeepMimic humanoid, 240 Hz simula
 control, stable PD; an episode starts from a mocap state h0 (any phase of walk, run, turns) placed
 at the origin with a random heading, and follows a generated trajectory tau_f (common/
 trajectories.py) whose start direction is the humanoid's heading +- `heading_noise_deg`, for
-`horizon` seconds. Reward r = w_traj exp(-2 d^2) + w_style r_style - w_power power
+`horizon` seconds. Reward (PACER's; `reward` in common/humanoid.py, beside its equation)
+    r = w_traj exp(-2 d^2) + w_style r_style - w_power power   (0.6, 0.4, 2e-4)
 [+ w_vel exp(-2 |v_root - v_path|^2), off by default]; `lead` > 0 shows the policy the path moved
 by lead (target now - root) along the path, `lead_cross` the same across it (off by default);
 `stand_radius` > 0 hands the paths that stay that close to their start to the stand skill in the
 rollouts of evaluate.py (training always runs the walk: the stand skill is a fixed controller);
 `phase_speed` > 0 runs the phase clock (observation and style reference) faster on paths faster
-than the walk clip (off by default: DeepMimic's fixed clock; `phase_min` < 1 also slower on slower
-paths); `fast_from` saves another checkpoint's policy in the output as its fast skill, which takes
-the paths of mean speed >= `fast_speed` in evaluate.py's rollouts (a walk fine-tuned on fast paths
-only; it no longer walks at 1 m/s), and `slow_from` one as its slow skill, which takes those of
-mean speed < `slow_below` (a walk fine-tuned on slow paths only).
+than the walk clip (off by default: DeepMimic's fixed clock); `fast_from` saves another
+checkpoint's policy in the output as its fast skill, which takes the paths of mean speed >=
+`fast_speed` in evaluate.py's rollouts (a walk fine-tuned on fast paths only; it no longer walks at
+1 m/s), and `slow_from` one as its slow skill, which takes those of mean speed < `slow_below` (a
+walk fine-tuned on slow paths only).
 
-PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma, lambda), advantages normalised, observations
-normalised (DeepMimic's fixed state normaliser + running task/critic normalisers), Gaussian
-exploration of fixed std `noise` in DeepMimic's normalised action units, annealed from
-noise_start to noise_end (with `exp_rate` < 1 only that share of the control steps explores, the
-others take the mean action, and the actor learns from the exploring ones: DeepMimic's exploration
-rate, which lets a larger noise in without the walk falling as often); Adam; one environment
-worker process per core. The critic trains alone for `critic_warmup` iterations so that the
-warm-started actor is not pushed by a random critic.
+PPO: clipped objective (eps = clip) with early stopping at approx KL > target_kl, GAE(gamma,
+lambda), advantages normalised, observations normalised (DeepMimic's fixed state normaliser +
+running task/critic normalisers), Gaussian exploration of fixed std `noise` in DeepMimic's
+normalised action units, annealed from noise_start to noise_end (with `exp_rate` < 1 only that
+share of the control steps explores, the others take the mean action, and the actor learns from
+the exploring ones: DeepMimic's exploration rate, which lets a larger noise in without the walk
+falling as often); Adam; one environment worker process per core. The critic trains alone for
+`critic_warmup` iterations so that the warm-started actor is not pushed by a random critic.
 Resume with --resume true: rollouts are seeded by (seed, iteration, worker), so a resumed run
 repeats the run it continues.
 """
@@ -40,7 +41,6 @@ import csv
 import dataclasses
 import multiprocessing as mp
 import os
-import struct
 import time
 
 import numpy as np
@@ -52,61 +52,64 @@ from common.humanoid import (CLIPS, START_PHASE, STATE_SIZE, HumanoidEnv, Initia
                              heading_yup, place)
 from common.io import DataError, atomic_torch_save, load_torch, seed_everything
 from common.policy import LocomotionPolicy, load_policy
-from common.schema import load
+from common.tf_bundle import read_tf_bundle
 from common.trajectories import FPS, GeneratorConfig, generate, rotate_xy
 from common.windows import real_futures
+
+SLOW_SPEED = 0.3       # m/s: the fastest speed of a slow episode's path (p_slow)
+V0_FREE_MAX = 1.2      # m/s: the fastest free start speed v_root0 (p_v0_free)
+REAL_PATH_STEP = 2     # a real path is turned so that its step to this point (0.8 s) is along the heading ...
+MIN_STEP = 1e-3        # m: ... when that step is longer than this (else it is turned by the heading as it is)
 
 
 @dataclasses.dataclass
 class Config:
-    out: str = "checkpoints/locomotion.pt"
-    seed: int = 0
-    iterations: int = 300
-    workers: int = 0                 # 0 = one per core
+    out: str = "out/locomotion.pt"   # checkpoint (+ .csv per iteration, .config.yaml, .resume.pt)
+    seed: int = 0                    # random seed (episodes are seeded by seed, iteration, worker)
+    iterations: int = 300            # PPO iterations (a resumed run continues up to this many)
+    workers: int = 0                 # environment worker processes (0 = one per core)
     steps_per_worker: int = 1024     # samples per worker per iteration
     horizon: float = 4.8             # episode length [s]
-    gamma: float = 0.99
-    lam: float = 0.95
-    clip: float = 0.2
+    gamma: float = 0.99              # discount per control step (30 Hz)
+    lam: float = 0.95                # GAE lambda
+    clip: float = 0.2                # PPO clip range eps of the probability ratio
     target_kl: float = 0.02          # stop the actor's epochs of an iteration past this KL
-    epochs: int = 4
-    minibatch: int = 512
-    actor_lr: float = 2e-5           # seed; pretrained layers (1e-6 keeps KL < target_kl here)
-    task_lr: float = 3e-5            # the new task-input weights (start at zero)
-    critic_lr: float = 1e-3
+    epochs: int = 4                  # passes over an iteration's samples
+    minibatch: int = 512             # samples per gradient step
+    actor_lr: float = 2e-5           # Adam learning rate of the pretrained actor layers (the seed's;
+                                     # 1e-6 keeps KL < target_kl here)
+    task_lr: float = 3e-5            # Adam learning rate of the new task-input weights (start at zero)
+    critic_lr: float = 1e-3          # Adam learning rate of the critic
     noise_start: float = 0.01        # exploration std in normalised action units (0.03 already
                                      # makes the shipped walk fall within ~1.5 s)
-    noise_end: float = 0.005
-    noise_anneal_iters: int = 200
+    noise_end: float = 0.005         # ... annealed linearly to this std ...
+    noise_anneal_iters: int = 200    # ... over this many iterations
     exp_rate: float = 1.0            # share of control steps that explore (DeepMimic's exploration
                                      # rate); the others take the mean action, and the actor learns
                                      # from the exploring steps only (the critic from all)
-    critic_warmup: int = 3
+    critic_warmup: int = 3           # first iterations that train the critic only
     ema: float = 0.0                 # > 0: <out> holds the exponential moving average of the policy's
                                      # weights, this much per iteration (the trained weights stay in
                                      # <out>.resume.pt): single iterates of a fine-tuning swing
     warm_start: bool = True          # False: train from scratch
     init_from: str = ""              # start from this locomotion checkpoint's policy (fresh optimisers)
     pretrained: str = "data/policies/humanoid3d/humanoid3d_walk.ckpt"   # in pybullet_data
-    heading_noise_deg: float = 30.0
+    heading_noise_deg: float = 30.0  # tau_f starts within this of the humanoid's heading [deg]
     init_clips: tuple = tuple(CLIPS)  # clips h0 is drawn from (all phases)
-    init_poses: str = ""             # poses .npz (convert_poses.py output): h0 also from these
-    p_init_poses: float = 0.5        # ... with this probability (nearest clip frame to the pose)
     real_paths: tuple = ()           # tracks/poses .npz files or ETH/UCY folders/files: train-split futures
     p_real_paths: float = 0.3        # ... used instead of a generated path with this probability
-    w_traj: float = 0.6
-    w_style: float = 0.4
+    w_traj: float = 0.6              # reward weight of the path term exp(-2 d^2)
+    w_style: float = 0.4             # reward weight of the style term r_style
     style_clip: str = "humanoid3d_walk.txt"   # the clip the style term imitates and the phase clock
                                      # runs on (saved, evaluate.py rolls out with it)
-    w_power: float = 2e-4
+    w_power: float = 2e-4            # reward weight w_p of the power penalty [1/W]
     w_vel: float = 0.0               # optional root-velocity term (common/humanoid.py), not PACER's
-    max_dist: float = 2.0
+    max_dist: float = 2.0            # an episode ends when the root is this far from its target [m]
     lead: float = 0.0                # outer-loop lead of the task input (common/humanoid.py); saved in
                                      # the checkpoint, so evaluate.py rolls out with the same
     lead_cross: float = 0.0          # ... and its part across the path
     phase_speed: float = 0.0         # exponent of the speed-set phase clock (common/humanoid.py; 0 =
                                      # the clip's rate, DeepMimic's); saved, evaluate.py rolls out with it
-    phase_min: float = 1.0           # ... its slowest rate (x the clip's; < 1: slower on slow paths)
     fast_from: str = ""              # the fast skill: this locomotion checkpoint's policy (with its own
                                      # leads and phase clock) is saved in the output and takes the paths
     fast_speed: float = 1.3          # ... whose mean speed is at least this [m/s] in evaluate.py's rollouts
@@ -115,91 +118,20 @@ class Config:
     stand_radius: float = 0.0        # the stand skill (common/humanoid.py) takes the paths whose mean
                                      # distance from their start is <= this in evaluate.py's rollouts;
                                      # saved in the checkpoint, not used in training (nothing to learn)
-    speed_min: float = 0.0
-    speed_max: float = 3.0
-    p_stop: float = 0.1
-    p_sharp: float = 0.15
-    p_slow: float = 0.0              # episodes that start slow and stay slow (standing, shuffling)
-    slow_speed: float = 0.3          # ... their speeds are uniform in [0, slow_speed] m/s
+    speed_min: float = 0.0           # generated tau_f: slowest speed [m/s] ...
+    speed_max: float = 3.0           # ... and fastest [m/s]
+    p_stop: float = 0.1              # ... probability that a segment of the path stands still
+    p_sharp: float = 0.15            # ... probability of one sharp turn (60-150 deg within 1 s)
+    p_slow: float = 0.0              # episodes that start slow and stay slow (standing, shuffling):
+                                     # their speeds are uniform in [0, SLOW_SPEED] m/s
     p_case_start: float = 0.0        # h0 = evaluate.py's start of a case without a pose (START_PHASE)
     p_v0_free: float = 0.0           # episodes whose v_root0 is not tau_f's first step: a speed uniform in
-    v0_free_max: float = 1.2         # [0, v0_free_max] m/s along the start heading (a real case's v_root0
+                                     # [0, V0_FREE_MAX] m/s along the start heading (a real case's v_root0
                                      # is its last observed step: people slowing down or speeding up)
-    resume: bool = False
+    resume: bool = False             # continue from <out>.resume.pt
 
 
-# ---------------------------------------------------------------- TensorFlow bundle reader
-def _varint(b, i):
-    r = s = 0
-    while True:
-        c = b[i]; i += 1
-        r |= (c & 0x7F) << s; s += 7
-        if c < 0x80:
-            return r, i
-
-
-def _block(b):
-    """Entries of a LevelDB-table block: (key, value) with prefix-compressed keys."""
-    n = struct.unpack_from("<I", b, len(b) - 4)[0]
-    end, i, key, out = len(b) - 4 - 4 * n, 0, b"", []
-    while i < end:
-        shared, i = _varint(b, i); own, i = _varint(b, i); size, i = _varint(b, i)
-        key = key[:shared] + b[i:i + own]; i += own
-        out.append((key, b[i:i + size])); i += size
-    return out
-
-
-def _proto(b):
-    """Protobuf wire format -> {field: [values]} (varints and length-delimited bytes)."""
-    i, f = 0, {}
-    while i < len(b):
-        tag, i = _varint(b, i)
-        kind = tag & 7
-        if kind == 0:
-            v, i = _varint(b, i)
-        elif kind == 2:
-            n, i = _varint(b, i); v = b[i:i + n]; i += n
-        elif kind == 5:
-            v = b[i:i + 4]; i += 4
-        elif kind == 1:
-            v = b[i:i + 8]; i += 8
-        else:
-            raise ValueError(f"unsupported protobuf wire type {kind}")
-        f.setdefault(tag >> 3, []).append(v)
-    return f
-
-
-def read_tf_bundle(prefix):
-    """float32 tensors of a TensorFlow checkpoint (prefix.index + prefix.data-00000-of-00001):
-    the index is a table of BundleEntryProto (dtype 1, shape 2, offset 4, size 5) by name."""
-    try:
-        with open(prefix + ".index", "rb") as f:
-            index = f.read()
-        with open(prefix + ".data-00000-of-00001", "rb") as f:
-            data = f.read()
-        i = 0
-        for _ in range(2):                               # footer: metaindex handle, index handle
-            _, i = _varint(index[-48:], i)
-        off, i = _varint(index[-48:], i)
-        size, _ = _varint(index[-48:], i)
-        tensors = {}
-        for _, handle in _block(index[off:off + size]):
-            boff, j = _varint(handle, 0)
-            bsize, _ = _varint(handle, j)
-            if index[boff + bsize] != 0:
-                raise ValueError("compressed index blocks are not supported")
-            for key, val in _block(index[boff:boff + bsize]):
-                e = _proto(val)
-                if not key or e.get(1, [0])[0] != 1:     # header entry, non-float tensors
-                    continue
-                shape = [_proto(d).get(1, [0])[0] for d in _proto(e[2][0]).get(2, [])] if 2 in e else []
-                o, n = e.get(4, [0])[0], e.get(5, [0])[0]
-                tensors[key.decode()] = np.frombuffer(data[o:o + n], "<f4").reshape(shape).copy()
-        return tensors
-    except (OSError, ValueError, IndexError, struct.error) as e:
-        raise DataError(f"{prefix}: not a readable TensorFlow checkpoint ({e})") from None
-
-
+# ---------------------------------------------------------------- warm start
 def warm_start(policy, prefix):
     """Copy DeepMimic's actor and normalisers into the policy; new task inputs start at zero."""
     t = read_tf_bundle(prefix)
@@ -214,58 +146,56 @@ def warm_start(policy, prefix):
 
 
 def pretrained_prefix(cfg):
+    """The shipped walk policy's TensorFlow bundle (`pretrained`: absolute, or in pybullet_data)."""
     import pybullet_data
-    return cfg.pretrained if os.path.isabs(cfg.pretrained) else os.path.join(pybullet_data.getDataPath(), cfg.pretrained)
+    if os.path.isabs(cfg.pretrained):
+        return cfg.pretrained
+    return os.path.join(pybullet_data.getDataPath(), cfg.pretrained)
 
 
 # ---------------------------------------------------------------- rollouts
-def load_sources(cfg):
-    """Real train-split futures (K, 13, 2) and converted poses (M, 24, 3) when configured."""
-    paths = poses = None
-    if cfg.real_paths:
-        paths = real_futures(cfg.real_paths, int(round(cfg.horizon * FPS)) + 1)
-    if cfg.init_poses:
-        data = load(cfg.init_poses, "poses")
-        poses = data["pose"][data["pose_valid"]].astype(np.float64)
-    return paths, poses
+def path_points(cfg):
+    """Points of an episode's path tau_f: one per 1 / FPS s of the horizon, and its start."""
+    return int(round(cfg.horizon * FPS)) + 1
 
 
-def new_episode(rng, states, cfg, gen_cfg, paths=None, poses=None):
-    """h0: a random frame of a random clip of `init_clips` (or, with p_init_poses, the clip frame
-    nearest to a random converted pose), at the origin with a random heading; tau_f: a generated
-    path that starts at the clip's speed within +-heading_noise_deg of the body's heading (or,
-    with p_real_paths, a real train-split future turned the same way); the root velocity is set
-    to tau_f's first step, as evaluate.py sets up a case. With p_slow the generated path starts
-    and stays below `slow_speed` (a walking h0 that has to stop: evaluate's standing cases). With
-    p_case_start, h0 is instead evaluate.py's start of a case without a pose: the walk clip at
-    START_PHASE, facing along and moving at tau_f's first step (a generated path then starts at
-    its own speed, as evaluate's generator cases do). With p_v0_free, v_root0 is instead a random
+def load_real_paths(cfg):
+    """Real train-split futures (K, 13, 2) when configured, else None."""
+    return real_futures(cfg.real_paths, path_points(cfg)) if cfg.real_paths else None
+
+
+def new_episode(rng, states, cfg, gen_cfg, paths=None):
+    """h0: a random frame of a random clip of `init_clips`, at the origin with a random heading;
+    tau_f: a generated path that starts at the clip's speed within +-heading_noise_deg of the body's
+    heading (or, with p_real_paths, a real train-split future turned the same way); the root
+    velocity is set to tau_f's first step, as evaluate.py sets up a case. With p_slow the generated
+    path starts and stays below SLOW_SPEED (a walking h0 that has to stop: evaluate's standing
+    cases). With p_case_start, h0 is instead evaluate.py's start of a case without a pose: the walk
+    clip at START_PHASE, facing along and moving at tau_f's first step (a generated path then starts
+    at its own speed, as evaluate's generator cases do). With p_v0_free, v_root0 is instead a random
     speed along the start heading."""
     case_start = cfg.p_case_start > 0 and rng.uniform() < cfg.p_case_start
     if case_start:
         state, speed, heading = None, None, rng.uniform(-np.pi, np.pi)
     else:
-        if poses is not None and rng.uniform() < cfg.p_init_poses:
-            state = states.for_case(np.zeros((2, 2)), np.zeros(2), poses[rng.integers(len(poses))], rng)
-        else:
-            clip = cfg.init_clips[rng.integers(len(cfg.init_clips))]
-            state = states.lib.state(clip, rng.uniform(0, states.lib.duration(clip)))
+        clip = cfg.init_clips[rng.integers(len(cfg.init_clips))]
+        state = states.lib.state(clip, rng.uniform(0, states.lib.duration(clip)))
         state = place(state, [0.0, 0.0], rng.uniform(-np.pi, np.pi))
         speed = float(np.hypot(state.base_vel[0], state.base_vel[2]))
         heading = heading_yup(state.base_orn) + np.deg2rad(cfg.heading_noise_deg) * rng.uniform(-1, 1)
     if paths is not None and rng.uniform() < cfg.p_real_paths:
         p = paths[rng.integers(len(paths))]
-        step = p[min(2, len(p) - 1)] - p[0]
-        traj = rotate_xy(p, heading - (np.arctan2(step[1], step[0]) if np.linalg.norm(step) > 1e-3 else 0.0))
+        step = p[min(REAL_PATH_STEP, len(p) - 1)] - p[0]
+        own = np.arctan2(step[1], step[0]) if np.linalg.norm(step) > MIN_STEP else 0.0
+        traj = rotate_xy(p, heading - own)
     elif rng.uniform() < cfg.p_slow:
-        slow = dataclasses.replace(gen_cfg, speed_min=0.0, speed_max=cfg.slow_speed, p_sharp=0.0)
-        traj = generate(rng, slow, v0=rng.uniform(0, cfg.slow_speed), heading0=heading,
-                        points=int(round(cfg.horizon * FPS)) + 1)
+        slow = dataclasses.replace(gen_cfg, speed_min=0.0, speed_max=SLOW_SPEED, p_sharp=0.0)
+        traj = generate(rng, slow, v0=rng.uniform(0, SLOW_SPEED), heading0=heading, points=path_points(cfg))
     else:
-        traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=int(round(cfg.horizon * FPS)) + 1)
+        traj = generate(rng, gen_cfg, v0=speed, heading0=heading, points=path_points(cfg))
     v_root0 = (traj[1] - traj[0]) * FPS
     if cfg.p_v0_free > 0 and rng.uniform() < cfg.p_v0_free:
-        v_root0 = rng.uniform(0, cfg.v0_free_max) * np.array([np.cos(heading), np.sin(heading)])
+        v_root0 = rng.uniform(0, V0_FREE_MAX) * np.array([np.cos(heading), np.sin(heading)])
     if case_start:
         return states.for_case(traj, v_root0, None, rng, phase=START_PHASE), traj
     return place(state, traj[0], heading_yup(state.base_orn), velocity=v_root0), traj
@@ -277,10 +207,10 @@ def worker(conn, cfg, parent):
     env = HumanoidEnv(RewardConfig(w_traj=cfg.w_traj, w_style=cfg.w_style, w_power=cfg.w_power,
                                    w_vel=cfg.w_vel, max_dist=cfg.max_dist),
                       style_clip=cfg.style_clip, library=states.lib, lead=cfg.lead, lead_cross=cfg.lead_cross,
-                      phase_speed=cfg.phase_speed, phase_min=cfg.phase_min)
+                      phase_speed=cfg.phase_speed)
     gen_cfg = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=cfg.p_stop,
                               p_sharp=cfg.p_sharp)
-    paths, poses = load_sources(cfg)
+    paths = load_real_paths(cfg)
     policy = LocomotionPolicy()
     while True:
         if not conn.poll(1.0):
@@ -294,7 +224,7 @@ def worker(conn, cfg, parent):
         policy.load_state_dict(weights)
         rng = np.random.default_rng(seed)
         gen = torch.Generator().manual_seed(seed)
-        obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths, poses))
+        obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths))
         buf = {k: [] for k in ("obs", "z", "logp", "explore", "reward", "terminal", "truncated", "next_obs")}
         episodes, ret, errs = [], 0.0, []          # (length s, fell, return, mean error) each
         for k in range(n):
@@ -311,7 +241,7 @@ def worker(conn, cfg, parent):
             if end:
                 episodes.append((env.t, info["fell"], ret, np.mean(errs)))
                 ret, errs = 0.0, []
-                obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths, poses))
+                obs = env.reset(*new_episode(rng, states, cfg, gen_cfg, paths))
             else:
                 obs = next_obs
         batch = {k: np.asarray(v, np.float32) for k, v in buf.items()}

@@ -34,25 +34,27 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-import evaluate
+from common.cases import CasesConfig, build_cases, check_cases
 from common.config import load_config, save_config
 from common.humanoid import InitialStates
 from common.io import DataError, atomic_save_npz, atomic_torch_save, atomic_write_text, file_digest, read_npz, seed_everything
 from common.locoval import VARIANTS, LocoVal, LocoValEnsemble
+from common.metrics import SCORE_BINS, score_bin
 from common.policy import load_policy
+from common.rollouts import rollout_cases
 from common.schema import load
-from common.skeletons import heading_aligned
 from common.kinematics import axis_rotation
+from common.skeletons import heading_aligned
 from common.trajectories import FPS, POINTS, GeneratorConfig, generate, rotate_xy
 from common.windows import real_futures
 
 
 @dataclasses.dataclass
 class Config:
-    policy: str = "checkpoints/locomotion.pt"
-    cache: str = "out/locoval_pairs.npz"
-    out_dir: str = "checkpoints"
-    variants: tuple = VARIANTS
+    policy: str = "checkpoints/locomotion.pt"  # the humanoid whose rollouts label the pairs
+    cache: str = "out/locoval_pairs.npz"  # labelled pairs, reused while policy and settings match
+    out_dir: str = "out/locoval"     # folder of locoval_<variant>.pt, the report and figures
+    variants: tuple = VARIANTS       # inputs: traj (tau_f), traj_vel (+ v_root0), traj_vel_pose (+ j0)
     n_pairs: int = 12000             # labelled pairs for training + validation
     n_test: int = 2000               # held-out pairs (other seed), never trained on
     p_real: float = 0.3              # share of tau_f from real_paths (when given)
@@ -66,18 +68,18 @@ class Config:
                                      # rollouts too (cached per file) and added to the training
                                      # pairs (source 'hard')
     poses: str = ""                  # converted poses .npz: j0 also from its train-split poses
-    workers: int = 0
-    hidden: tuple = (256, 256)
+    workers: int = 0                 # rollout processes (0 = one per core)
+    hidden: tuple = (256, 256)       # MLP hidden layer sizes
     ensemble: int = 1                # networks per variant (seeds seed, seed + 1, ...), scored by
                                      # their mean: harder for an EmLoco predictor to exploit
-    lr: float = 1e-3                 # seed
-    weight_decay: float = 1e-4
-    epochs: int = 150
-    batch: int = 256
-    val_fraction: float = 0.1
+    lr: float = 1e-3                 # AdamW learning rate (the seed's)
+    weight_decay: float = 1e-4       # AdamW weight decay
+    epochs: int = 150                # passes over the training pairs
+    batch: int = 256                 # pairs per step
+    val_fraction: float = 0.1        # share of the n_pairs kept for validation (best epoch)
     eth_ucy: str = ""                # ETH/UCY root: score real test futures vs impossible edits
     eth_scenes: tuple = ("hotel", "univ", "zara1", "zara2")   # eth: its time axis is off (README)
-    seed: int = 0
+    seed: int = 0                    # random seed (pairs, rollouts, initialisation)
 
 
 # ---------------------------------------------------------------- pairs
@@ -113,6 +115,15 @@ def sample_pairs(n, rng, cfg, states, real=None, poses=None):
             np.array(out["source"]))
 
 
+ZIGZAG = np.where(np.arange(POINTS) % 2, 1.0, -1.0) * (np.arange(POINTS) > 0)   # 0, +1, -1, +1, ...
+
+
+def zigzag(traj, side, amplitude=1.0):
+    """traj (..., 13, 2) offset sideways by +-amplitude [m] at alternate points (0.4 s apart), along
+    the unit vector side (..., 2): no walker can follow it."""
+    return traj + amplitude * ZIGZAG[:, None] * side[..., None, :]
+
+
 def jagged(tr, rng):
     """A path (13, 2) made jagged one of three ways (labelled by rollouts like any other pair):
     alternating sideways offsets of 0.3-2 m, per-point jitter of 0.2-1 m, or 2-4 times its speed."""
@@ -120,16 +131,18 @@ def jagged(tr, rng):
     d = tr[-1] - tr[0]
     side = np.array([-d[1], d[0]]) / (np.linalg.norm(d) + 1e-9) if np.linalg.norm(d) > 0.1 else np.array([0.0, 1.0])
     if kind == 0:
-        sign = np.where(np.arange(POINTS) % 2, 1.0, -1.0) * (np.arange(POINTS) > 0)
-        return tr + rng.uniform(0.3, 2.0) * sign[:, None] * side
+        return zigzag(tr, side, rng.uniform(0.3, 2.0))
     if kind == 1:
         return tr + np.r_[np.zeros((1, 2)), rng.normal(0, rng.uniform(0.2, 1.0), (POINTS - 1, 2))]
     return tr[:1] + rng.uniform(2, 4) * (tr - tr[:1])
 
 
 def policy_id(path):
+    """'<path> sha256:<digest> iteration <i>' of a policy file, the path relative to the project
+    (the working folder) when it lies inside it: no machine's absolute path in a checkpoint."""
     _, ck = load_policy(path)
-    return f"{os.path.abspath(path)} sha256:{file_digest(path)} iteration {ck.get('iteration')}"
+    rel = os.path.relpath(path)
+    return f"{path if rel.startswith('..') else rel} sha256:{file_digest(path)} iteration {ck.get('iteration')}"
 
 
 def same_policy(a, b):
@@ -147,13 +160,13 @@ def label_prefix(variant):
 
 def nopose_labels(cfg, traj, vel, seed):
     """Labels of rollouts from the pose-less start, keys prefixed `nopose_`."""
-    free = evaluate.rollout_cases(cfg.policy, traj, vel, None, cfg.workers, seed)
+    free = rollout_cases(cfg.policy, traj, vel, None, cfg.workers, seed)
     return {f"nopose_{k}": v for k, v in free.items()}
 
 
 def rollout_labels(cfg, traj, vel, pose, seed):
     """Both label sets of pairs: rollouts started from j0 and from the pose-less start."""
-    return {**evaluate.rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed),
+    return {**rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed),
             **nopose_labels(cfg, traj, vel, seed)}
 
 
@@ -200,7 +213,7 @@ def build_cache(cfg):
 def label_hard_cases(cfg, path, policy):
     """Rollout labels of one hard case file, cached as <cache stem>_hard_<sha of its arrays>.npz
     (recording the policy), so adding a file to `hard_cases` labels only that file."""
-    c = evaluate.check_cases(read_npz(path), path)
+    c = check_cases(read_npz(path), path)
     if "velocity" not in c or "pose" not in c:
         raise DataError(f"{path}: hard cases need 'velocity' and 'pose' (the pose LocoVal's inputs)")
     traj, vel, pose = c["trajectory"], c["velocity"], c["pose"]
@@ -260,15 +273,14 @@ def impossible_edits(traj, rng):
     rev[:, 7:] = traj[:, 6:7] - (traj[:, 7:] - traj[:, 6:7]) * 2
     side = np.stack([-disp[:, -1, 1], disp[:, -1, 0]], -1)
     side /= np.linalg.norm(side, axis=-1, keepdims=True) + 1e-9
-    zig = traj + side[:, None] * np.where(np.arange(13) % 2, 1.0, -1.0)[None, :, None] * (np.arange(13) > 0)[None, :, None]
-    return {"x3_speed": start + 3 * disp, "teleport": teleport, "reversal": rev, "zigzag": zig}
+    return {"x3_speed": start + 3 * disp, "teleport": teleport, "reversal": rev, "zigzag": zigzag(traj, side)}
 
 
 def eth_edit_test(cfg, model):
     """AUC of the LocoVal separating real ETH/UCY test futures from impossible edits of them."""
-    case_cfg = evaluate.CasesConfig(source="eth_ucy", data=cfg.eth_ucy, scenes=cfg.eth_scenes,
+    case_cfg = CasesConfig(source="eth_ucy", data=cfg.eth_ucy, scenes=cfg.eth_scenes,
                                     max_per_scene=500, seed=cfg.seed)
-    cases = evaluate.build_cases(case_cfg)
+    cases = build_cases(case_cfg)
     traj, vel = cases["trajectory"], cases["velocity"]
     moving = np.linalg.norm(traj[:, -1] - traj[:, 0], axis=-1) > 1.0     # edits of standing are moot
     traj, vel = traj[moving], vel[moving]
@@ -333,12 +345,12 @@ def figures(cfg, models, data, states):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
-    bins = np.linspace(0, 1, 11)
+    bins = range(len(SCORE_BINS) - 1)
     for variant, model in models.items():
         p, y = predict(model, data, "test"), data[f"test_{label_prefix(variant)}plausibility"]
-        k = np.clip(np.digitize(p, bins) - 1, 0, 9)
-        xs = [p[k == b].mean() for b in range(10) if (k == b).any()]
-        ys = [y[k == b].mean() for b in range(10) if (k == b).any()]
+        k = score_bin(p)
+        xs = [p[k == b].mean() for b in bins if (k == b).any()]
+        ys = [y[k == b].mean() for b in bins if (k == b).any()]
         ax.plot(xs, ys, "o-", label=variant)
     ax.plot([0, 1], [0, 1], "k--", lw=0.8)
     ax.set_xlabel("predicted plausibility (bin mean)"); ax.set_ylabel("measured plausibility")

@@ -34,7 +34,7 @@ def training_rate(w, heads, locoval, steps, batch=64):
         pred = model(inp, train_htp.training_masks(inp, cfg, gen))
         loss = train_htp.displacement_loss(pred, inp["gt"], "min")
         if locoval is not None:
-            loss = loss + train_htp.emloco_loss(locoval, inp, pred, 2.5)
+            loss = loss + train_htp.emloco_loss(locoval, inp, pred, 2.5)[0]
         opt.zero_grad(); loss.backward(); opt.step()
     return steps * batch / (time.perf_counter() - t0)
 

@@ -1,4 +1,4 @@
-policy: checkpoints/locomotion.pt
+policy: checkpoints/locomotion_v6.pt
 cache: out/locoval_pairs_v6.npz
 out_dir: out/locoval_v6
 variants:

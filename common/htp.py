@@ -26,6 +26,7 @@ from torch import nn
 
 from common.io import DataError, load_torch
 from common.readers import read_source
+from common.trajectories import rotate
 from common.windows import build_windows
 
 JOINTS = 24
@@ -64,10 +65,9 @@ def rotate_inputs(inp, yaw):
     """Rotate every xy of an inputs dict about the origin by yaw (B,) (training augmentation)."""
     c, s = torch.cos(yaw), torch.sin(yaw)
 
-    def rot(xy):
+    def rot(xy):                                                      # (B, ..., 2) by +yaw
         shape = (-1,) + (1,) * (xy.dim() - 2)
-        cc, ss = c.reshape(shape), s.reshape(shape)
-        return torch.stack([cc * xy[..., 0] - ss * xy[..., 1], ss * xy[..., 0] + cc * xy[..., 1]], -1)
+        return rotate(xy, c.reshape(shape), s.reshape(shape))
 
     out = dict(inp)
     for k in ("obs", "nb", "gt"):

@@ -9,6 +9,9 @@ everything this module takes or returns is the project's world: z up, metres, (x
 (`yup_to_world`: (x, y, z) -> (x, -z, y)). A heading (yaw) is the angle of the body's forward axis
 on the ground.
 
+The observation and the reward are written as their equations in `observation` and `reward`
+(section "the observation and the reward" below); the environment runs fast versions of them
+(HumanoidEnv._observation_parts, HumanoidEnv._reward), tested equal (tests/test_stage1.py).
 Observation = DeepMimic's 197 numbers (phase, root height, then for the 15 links position and
 rotation (w x y z) relative to the root in the heading frame, then their linear and angular
 velocities), exactly as the shipped policies were trained on, followed by the task: the target
@@ -21,20 +24,21 @@ the path further over; neither where the path moves slower than LEAD_MIN_SPEED; 
 it is).
 Phase clock: DeepMimic's phase (observation and style reference) runs at the walk clip's rate, so
 the clip's cadence; with `phase_speed` e > 0 it runs faster where the path does,
-    rate(t) = clip((v_path(t) / v_clip) ** e, phase_min, PHASE_RATE_MAX),
+    rate(t) = clip((v_path(t) / v_clip) ** e, 1, PHASE_RATE_MAX),
 v_path the path's mean speed over the next PHASE_LOOKAHEAD s and v_clip the clip's root speed
 (~0.98 m/s): a humanoid on a fast path is asked for quicker steps, as people take them, rather than
-only for longer strides than the clip's. `phase_min` (default 1: never slower than the clip, the
-walk falls on a slowed clock) below 1 lets it run slower on slow paths (phase 15 trained a slow
-walk so and it fell; the committed slow skill walks on the clip's clock: checkpoints/README.md).
+only for longer strides than the clip's; never slower than the clip's (the walk falls on a slowed
+clock: phase 15 trained a slow walk so and it fell; the committed slow skill walks on the clip's
+clock: checkpoints/README.md).
 Reward (PACER's structure):
-    r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j |tau_j . omega_j|
+    r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j,axes |tau_j omega_j|
       [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
        vanish when the humanoid lags a metre behind]
 d = root-to-target distance on the ground (to the path itself, whatever the lead); theta_j = angle
-between joint j's rotation and the walk clip's at the current phase (DeepMimic's pose term); tau
-from the PD law (stable PD reports no torques). Episodes end when a body part other than the feet
-touches the ground (a fall) or, in training, when the root is more than `max_dist` from the target.
+between joint j's rotation and the style clip's at the current phase (DeepMimic's pose term); tau
+from the PD law (stable PD reports no torques), clipped to the joint's force limit. Episodes end
+when a body part other than the feet touches the ground (a fall) or, in training, when the root is
+more than `max_dist` from the target.
 
 The stand skill (`stand_radius` r > 0; evaluation only, nothing of it is learned): the walk cannot
 hold still (stable PD is too soft against the ground: checkpoints/README.md, "Holding still"), so a
@@ -77,11 +81,12 @@ _COLS = np.cumsum([0] + DOFS[:-1]).tolist()             # first action column of
 _SPHERICAL_GAINS = [(k, KP[k], KD[k], MAX_FORCE[k], float(STYLE_W[k])) for k in SPHERICAL]
 _REVOLUTE_GAINS = [(k, KP[k], KD[k], MAX_FORCE[k], float(STYLE_W[k])) for k in REVOLUTE]
 _ALL_LINKS = list(range(15))
-# The observation is one matrix product (_observation_parts): rows (x y z | qx qy qz qw | v | omega)
-# of the 15 links and (x 0 z | 0 ...) of the 13 targets, relative to the root in the simulation
-# frame, times a (13, 15) block matrix of the heading h. Its first 13 columns turn a link's row into
-# the heading frame: vectors by (rotation by -h about y)^T, the quaternion by qyaw(-h) * q written
-# as (w, x, y, z); its last 2 turn a target into the heading frame on the world's axes (x, -z).
+# The fast observation (`observation` as one matrix product, _observation_parts): rows (x y z | qx qy
+# qz qw | v | omega) of the 15 links and (x 0 z | 0 ...) of the 13 targets, relative to the root in
+# the simulation frame, times a (13, 15) block matrix of the heading h. Its first 13 columns turn a
+# link's row into the heading frame: vectors by (rotation by -h about y)^T, the quaternion by
+# qyaw(-h) * q written as (w, x, y, z); its last 2 turn a target into the heading frame on the
+# world's axes (x, -z).
 # _M_AT: the flattened positions of its entries that are not 0, in the order _observation_parts
 # gives them: c, s, -s, c (vectors), ch, sh, sh, ch, -sh, ch, ch, -sh (quaternion), 1 (y up), and
 # c, -s, -s, -c (targets)
@@ -114,6 +119,12 @@ _TASK_STEPS = np.arange(TASK_POINTS) * round(TASK_DT * CONTROL_HZ)   # 0, 12, ..
 # phase-5 humanoid (locomotion_v2.pt) stayed up best from (chosen on validation paths: checkpoints/README.md)
 START_PHASE = 0.6875
 LEAD_MIN_SPEED = 0.3      # m/s: no lead where the path moves slower (standing: no direction to lead along)
+# the path's direction of motion (the lead's) and velocity (w_vel's) now: its central difference
+# over 2 CENTRAL_STEPS control steps = CENTRAL_DT = 0.2 s
+CENTRAL_STEPS = 3
+CENTRAL_DT = 2 * CENTRAL_STEPS / CONTROL_HZ
+LEAD_MIN_STEP = LEAD_MIN_SPEED * 2 * CENTRAL_STEPS / CONTROL_HZ     # m: the move over CENTRAL_DT at it
+REF_POINTS = 240          # the style reference: the clip's joint rotations at this many phases of its cycle
 PHASE_RATE_MAX = 1.5      # the speed-set phase clock's fastest rate (x the clip's)
 PHASE_LOOKAHEAD = 0.5     # s: the path speed that sets it is its mean over this much ahead
 # the stand skill's balance law (module docstring; measured on standing starts, checkpoints/README.md)
@@ -184,6 +195,101 @@ def heading_yup(orn):
     """DeepMimic's heading of a root rotation: angle of its x axis about y (= world yaw)."""
     x, y, z, w = orn
     return math.atan2(-2 * (x * z - w * y), 1 - 2 * (y * y + z * z))
+
+
+# ---------------------------------------------------------------- the observation and the reward
+# Both as their equations, for reading. The environment runs fast versions of the same numbers
+# (HumanoidEnv._observation_parts: one matrix product laid out by index tables; HumanoidEnv._reward:
+# plain floats), tested equal to these to 1e-6 on random states (tests/test_stage1.py).
+@dataclasses.dataclass
+class RewardConfig:
+    w_traj: float = 0.6
+    w_style: float = 0.4
+    w_power: float = 2e-4
+    w_vel: float = 0.0             # optional (not PACER's): + w_vel exp(-2 |v_root - v_path|^2)
+    max_dist: float = 2.0          # training: terminate when the root is this far from the target
+
+
+def _stack(per_joint, joints):
+    """The entries `joints` of a per-joint list (JOINTS order) as one array."""
+    return np.array([per_joint[k] for k in joints], float)
+
+
+def observation(phase, root_pos, root_orn, link_pos, link_orn, link_vel, link_ang_vel, targets, u,
+                lead=0.0, lead_cross=0.0):
+    """The observation (223,) = DeepMimic's state (197,) + the task (26,), everything in the heading
+    frame: the simulation frame (y up) turned by -h about y, h = heading_yup(root_orn).
+
+    phase                   the phase clock now, in [0, 1)
+    root_pos, root_orn      the root's position (3,) and rotation (4,) x y z w (simulation frame)
+    link_pos, link_orn      (15, 3), (15, 4): the links' (PB_LINKS order) positions and rotations
+    link_vel, link_ang_vel  (15, 3), (15, 3): their linear and angular velocities
+    targets                 (13, 2): the path p (world ground positions) at t, t + 0.4, ..., t + 4.8 s,
+                            its last point past its end
+    u                       (2,): the path's motion now, p(t + 0.1 s) - p(max(t - 0.1 s, 0))
+
+        state = [phase, y_root,                                  (root height)
+                 per link: qyaw(-h) (x_l - x_root),  qyaw(-h) q_l  (as w x y z, w >= 0),
+                 per link: qyaw(-h) v_l,             qyaw(-h) omega_l]
+        task_k = R(-h) (p_k + l - p_root)                        (k = 0..12, R: the 2-d rotation)
+        l = lead e_u + lead_cross (e - e_u),   e = p_0 - p_root,   e_u = (e . u / |u|^2) u
+    the outer-loop lead l shows a humanoid that lags (e along u) or drifts (e across u) the path
+    further on; it is 0 where the path moves slower than LEAD_MIN_SPEED (|u| <= LEAD_MIN_STEP)."""
+    h = heading_yup(root_orn)
+    turn = np.broadcast_to(qyaw_yup(np.float64(-h)), (len(link_pos), 4))      # (15, 4)
+    pos = qrot(turn, np.asarray(link_pos) - root_pos)                          # (15, 3)
+    rot = qmul(turn, link_orn)[:, [3, 0, 1, 2]]                                # (15, 4) w x y z
+    rot = np.where(rot[:, :1] < 0, -rot, rot)                                  # w >= 0
+    vel = np.concatenate([qrot(turn, link_vel), qrot(turn, link_ang_vel)], 1)  # (15, 6)
+    root_xy = yup_to_world(root_pos)[:2]
+    e, u = targets[0] - root_xy, np.asarray(u, float)
+    l = np.zeros(2)
+    if np.linalg.norm(u) > LEAD_MIN_STEP:
+        e_u = (e @ u / (u @ u)) * u
+        l = lead * e_u + lead_cross * (e - e_u)
+    c, s = math.cos(h), math.sin(h)
+    task = (targets + l - root_xy) @ np.array([[c, -s], [s, c]])                # (13, 2): R(-h) each row
+    return np.concatenate([[phase, root_pos[1]], np.concatenate([pos, rot], 1).ravel(), vel.ravel(),
+                           task.ravel()])
+
+
+def reward(cfg, d, rot, omega, targets, ref, v_root=None, v_path=None):
+    """PACER's reward of one control step, and the power in it: (r, power).
+
+        r = w_traj exp(-2 d^2) + w_style r_style - w_power power
+            [+ w_vel exp(-2 |v_root - v_path|^2)]
+        r_style = exp(-2 sum_j w_j theta_j^2)                (DeepMimic's pose reward)
+        theta_j = |log(q_j^-1 q*_j)|    (spherical joint: the angle between the two rotations),
+                  a_j - a*_j            (revolute joint)
+        power = sum_j sum_axes |tau_j omega_j|              (per axis, then summed)
+        tau_j = clip(kp_j log(q_j^-1 qT_j) - kd_j omega_j, -f_j, f_j)
+                (revolute: clip(kp_j (aT_j - a_j) - kd_j omega_j, -f_j, f_j))
+
+    d        the root's distance to the target now on the ground [m] (to the path itself, whatever
+             the lead)
+    rot      12 joint rotations (JOINTS order): unit quaternions q_j (4,) x y z w or angles a_j (1,)
+    omega    their angular velocities (3,) / (1,) in the joint frames
+    targets  this step's PD targets qT_j / aT_j, in the same forms
+    ref      the style clip's joint rotations q*_j / a*_j at the current phase (the env samples them
+             at REF_POINTS phases of the cycle and takes the one at or before the phase)
+    v_root, v_path (2,) the root's and the path's ground velocities (w_vel only; the path's: its
+             motion u / CENTRAL_DT, see `observation`)
+    w_j: STYLE_W, kp, kd, f: KP, KD, MAX_FORCE. tau is the PD law's torque (stable PD reports none)."""
+    sph, rev = SPHERICAL, REVOLUTE
+    q, q_ref, q_tgt, w_q = (_stack(x, sph) for x in (rot, ref, targets, omega))      # (8, 4) x 3, (8, 3)
+    a, a_ref, a_tgt, w_a = (_stack(x, rev)[:, 0] for x in (rot, ref, targets, omega))  # (4,) each
+    kp, kd, f, w = (np.array(x, float) for x in (KP, KD, MAX_FORCE, STYLE_W))           # (12,) each
+    theta_q = np.linalg.norm(qlog(qmul(qconj(q), q_ref)), axis=-1)                   # (8,)
+    theta_a = a - a_ref                                                              # (4,)
+    r_style = math.exp(-2 * ((w[sph] * theta_q ** 2).sum() + (w[rev] * theta_a ** 2).sum()))
+    tau_q = np.clip(kp[sph, None] * qlog(qmul(qconj(q), q_tgt)) - kd[sph, None] * w_q,
+                    -f[sph, None], f[sph, None])                                     # (8, 3)
+    tau_a = np.clip(kp[rev] * (a_tgt - a) - kd[rev] * w_a, -f[rev], f[rev])          # (4,)
+    power = np.abs(tau_q * w_q).sum() + np.abs(tau_a * w_a).sum()
+    r = cfg.w_traj * math.exp(-2 * d ** 2) + cfg.w_style * r_style - cfg.w_power * power
+    if cfg.w_vel:
+        r += cfg.w_vel * math.exp(-2 * np.sum((np.asarray(v_root) - v_path) ** 2))
+    return r, power
 
 
 # ---------------------------------------------------------------- initial states from mocap
@@ -314,15 +420,6 @@ def pd_targets(action):
 
 
 # ---------------------------------------------------------------- the environment
-@dataclasses.dataclass
-class RewardConfig:
-    w_traj: float = 0.6
-    w_style: float = 0.4
-    w_power: float = 2e-4
-    w_vel: float = 0.0             # optional (not PACER's): + w_vel exp(-2 |v_root - v_path|^2)
-    max_dist: float = 2.0          # training: terminate when the root is this far from the target
-
-
 def standing_path(traj, radius):
     """Whether a path (T, 2) is one for the stand skill: its mean distance from its start <= radius."""
     traj = np.asarray(traj, float)
@@ -331,14 +428,14 @@ def standing_path(traj, radius):
 
 class HumanoidEnv:
     def __init__(self, reward=None, style_clip="humanoid3d_walk.txt", library=None, lead=0.0,
-                 lead_cross=0.0, stand_radius=0.0, phase_speed=0.0, phase_min=1.0):
+                 lead_cross=0.0, stand_radius=0.0, phase_speed=0.0):
         import pybullet as pb
         import pybullet_data
         self.pb = pb
         self.reward_cfg = reward or RewardConfig()
         self.lead, self.lead_cross = float(lead), float(lead_cross)
         self.stand_radius = float(stand_radius)
-        self.phase_speed, self.phase_min = float(phase_speed), float(phase_min)
+        self.phase_speed = float(phase_speed)
         self.cid = pb.connect(pb.DIRECT)
         kw = {"physicsClientId": self.cid}
         pb.setAdditionalSearchPath(pybullet_data.getDataPath(), **kw)
@@ -362,8 +459,8 @@ class HumanoidEnv:
         self.cycle = self.library.duration(style_clip)
         start, end = self.library.state(style_clip, 0.0), self.library.state(style_clip, self.cycle * 0.999)
         self.clip_speed = float(np.hypot(*(end.base_pos - start.base_pos)[[0, 2]]) / (self.cycle * 0.999))
-        # style reference: the clip's joint rotations at 240 points of its cycle
-        ref = [self.library.state(style_clip, self.cycle * k / 240) for k in range(240)]
+        # style reference: the clip's joint rotations at REF_POINTS phases of its cycle (style_reference)
+        ref = [self.library.state(style_clip, self.cycle * k / REF_POINTS) for k in range(REF_POINTS)]
         self.ref_quat = np.array([[r.joint_rot[k] for k in SPHERICAL] for r in ref]).tolist()    # (240, 8, 4)
         self.ref_angle = np.array([[r.joint_rot[k][0] for k in REVOLUTE] for r in ref]).tolist()  # (240, 4)
         self.trajectory = None
@@ -425,7 +522,7 @@ class HumanoidEnv:
             ahead = round(PHASE_LOOKAHEAD * CONTROL_HZ)
             later = self._step_targets[np.minimum(np.arange(steps) + ahead, steps - 1)]
             v_path = np.linalg.norm(later - self._step_targets, axis=1) / PHASE_LOOKAHEAD     # (steps,)
-            rate = np.clip((v_path / self.clip_speed) ** self.phase_speed, self.phase_min, PHASE_RATE_MAX)
+            rate = np.clip((v_path / self.clip_speed) ** self.phase_speed, 1.0, PHASE_RATE_MAX)
         clip_time = np.concatenate(([0.0], np.cumsum(rate))) / CONTROL_HZ        # (steps + 1,) s of the clip
         self._phases = (state.phase + clip_time / self.cycle) % 1.0
         return self.observe()[0]
@@ -455,11 +552,12 @@ class HumanoidEnv:
         return float(self._phases[min(self.n, len(self._phases) - 1)])
 
     def _observation_parts(self, pos, h, links):
-        """(phase, root height) and, in the heading frame, per link position relative to the root and
-        rotation (w x y z) (15 x 7), per link linear and angular velocity (15 x 6), the targets 0,
-        0.4, ..., 4.8 s ahead relative to the root (13 x 2), flattened in this order (221,). One
-        matrix product (see _M_AT) and few numpy calls: each costs ~4-15 us right after the
-        simulation steps (cold caches), and this is the step's hot path."""
+        """The fast `observation` (tested equal): (phase, root height) and, in the heading frame, per
+        link position relative to the root and rotation (w x y z) (15 x 7), per link linear and
+        angular velocity (15 x 6), the targets 0, 0.4, ..., 4.8 s ahead relative to the root (13 x
+        2), flattened in this order (221,). One matrix product (see _M_AT) and few numpy calls: each
+        costs ~4-15 us right after the simulation steps (cold caches), and this is the step's hot
+        path."""
         c, s = math.cos(h), math.sin(h)
         ch, sh = math.cos(h / 2), math.sin(h / 2)
         px, py, pz = pos
@@ -477,12 +575,12 @@ class HumanoidEnv:
         self._dist = math.hypot(ex, ez)
         lx = lz = 0.0
         if self.lead or self.lead_cross:
-            # the lead: along the path's direction of motion now u (its step over 6 control steps =
-            # 0.2 s, centred), where it moves
-            (ax, az), (bx, bz) = self._step_targets_xz[max(n - 3, 0)], self._step_targets_xz[n + 3]
+            # the lead: along the path's direction of motion now u (its central difference), where it moves
+            (ax, az), (bx, bz) = (self._step_targets_xz[max(n - CENTRAL_STEPS, 0)],
+                                  self._step_targets_xz[n + CENTRAL_STEPS])
             ux, uz = bx - ax, bz - az
             norm2 = ux * ux + uz * uz
-            if norm2 > (LEAD_MIN_SPEED * 6 / CONTROL_HZ) ** 2:
+            if norm2 > LEAD_MIN_STEP ** 2:
                 along = (ex * ux + ez * uz) / norm2
                 lag = self.lead * along
                 lx, lz = lag * ux, lag * uz
@@ -549,9 +647,9 @@ class HumanoidEnv:
         joints = pb.getJointStatesMultiDof(self.body, JOINT_IDS, **kw) if training else None
         obs, d = self.observe(pos, orn, links)
         fell = self.fallen(contacts)
-        reward, power = self._reward(d, targets, joints) if training else (math.nan, math.nan)
+        r, power = self._reward(d, targets, joints) if training else (math.nan, math.nan)
         done = fell or (training and d > self.reward_cfg.max_dist)
-        return obs, reward, done, {"dist": d, "fell": fell, "power": power}
+        return obs, r, done, {"dist": d, "fell": fell, "power": power}
 
     def _stand(self):
         """One control step of the stand skill (module docstring); returns the last PD targets."""
@@ -580,11 +678,12 @@ class HumanoidEnv:
         return targets
 
     def _reward(self, d, targets, states):
-        """PACER's reward, d = distance to the target, targets = this step's PD targets, states = the
-        joint states (getJointStatesMultiDof of JOINT_IDS). Plain floats over the 12 joints: three
-        times as fast as numpy on arrays this small (the step's hot path)."""
+        """The fast `reward` (tested equal): (r, power) of d = distance to the target, targets = this
+        step's PD targets, states = the joint states (getJointStatesMultiDof of JOINT_IDS), the
+        style reference at the phase now. Plain floats over the 12 joints: three times as fast as
+        numpy on arrays this small (the step's hot path)."""
         cfg = self.reward_cfg
-        i = int(self.phase() * 240) % 240
+        i = int(self.phase() * REF_POINTS) % REF_POINTS
         ref_quat, ref_angle = self.ref_quat[i], self.ref_angle[i]
         err = power = 0.0
         for (k, kp, kd, limit, weight), (rx, ry, rz, rw) in zip(_SPHERICAL_GAINS, ref_quat):
@@ -611,9 +710,11 @@ class HumanoidEnv:
             power += abs((limit if u > limit else -limit if u < -limit else u) * om)
         r = cfg.w_traj * math.exp(-2 * d * d) + cfg.w_style * math.exp(-2 * err) - cfg.w_power * power
         if cfg.w_vel:
-            # the path's velocity now (central difference over 0.2 s = 6 control steps) vs the root's
+            # the path's velocity now (its central difference) vs the root's
             last = len(self._step_targets) - 1
-            (ax, ay), (bx, by) = self._step_targets[max(self.n - 3, 0)], self._step_targets[min(self.n + 3, last)]
+            (ax, ay), (bx, by) = (self._step_targets[max(self.n - CENTRAL_STEPS, 0)],
+                                  self._step_targets[min(self.n + CENTRAL_STEPS, last)])
             vx, _, vz = self.pb.getBaseVelocity(self.body, physicsClientId=self.cid)[0]
-            r += cfg.w_vel * math.exp(-2 * ((vx - (bx - ax) / 0.2) ** 2 + (-vz - (by - ay) / 0.2) ** 2))
+            path_vx, path_vy = (bx - ax) / CENTRAL_DT, (by - ay) / CENTRAL_DT
+            r += cfg.w_vel * math.exp(-2 * ((vx - path_vx) ** 2 + (-vz - path_vy) ** 2))
         return r, power

@@ -21,10 +21,11 @@ import torch
 from torch import nn
 
 from common.io import DataError, load_torch
-from common.trajectories import HORIZON, POINTS
+from common.nets import mlp
+from common.skeletons import body_facing
+from common.trajectories import HORIZON, POINTS, rotate
 
 VARIANTS = ("traj", "traj_vel", "traj_vel_pose")
-LEFT_HIP, RIGHT_HIP, LEFT_SHOULDER, RIGHT_SHOULDER = 1, 2, 16, 17
 
 
 def heading(tau_f, v_root0=None, j0=None):
@@ -39,9 +40,7 @@ def heading(tau_f, v_root0=None, j0=None):
     if v_root0 is not None:
         dirs = torch.where(v_root0.norm(dim=-1, keepdim=True) > 0.1, v_root0, dirs)
     if j0 is not None:
-        left = (j0[:, LEFT_HIP, :2] - j0[:, RIGHT_HIP, :2] + j0[:, LEFT_SHOULDER, :2]
-                - j0[:, RIGHT_SHOULDER, :2])
-        facing = torch.stack([left[:, 1], -left[:, 0]], -1)           # forward = left x up
+        facing = body_facing(j0)                                      # (B, 2), not normalised
         dirs = torch.where(facing.norm(dim=-1, keepdim=True) > 1e-3, facing, dirs)
     return dirs / dirs.norm(dim=-1, keepdim=True).clamp_min(1e-9)
 
@@ -53,10 +52,8 @@ def canonicalise(tau_f, v_root0=None, j0=None):
     c, s = h[:, 0:1], h[:, 1:2]
 
     def rot(xy):                                                      # (B, ..., 2) by -yaw
-        x, y = xy[..., 0], xy[..., 1]
         shape = (-1,) + (1,) * (xy.dim() - 2)
-        cc, ss = c.reshape(shape), s.reshape(shape)
-        return torch.stack([cc * x + ss * y, -ss * x + cc * y], -1)
+        return rotate(xy, c.reshape(shape), -s.reshape(shape))
 
     parts = [rot(tau_f[:, 1:] - tau_f[:, :1]).flatten(1)]
     if v_root0 is not None:
@@ -123,9 +120,7 @@ class LocoVal(nn.Module):
         size = 24 + 2 * (variant != "traj") + 72 * (variant == "traj_vel_pose")
         self.register_buffer("mean", torch.zeros(size))
         self.register_buffer("std", torch.ones(size))
-        dims = [size, *hidden]
-        self.net = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(dims, dims[1:])], []),
-                                 nn.Linear(dims[-1], 1))
+        self.net = mlp([size, *hidden, 1])
 
     def features(self, tau_f, v_root0=None, j0=None):
         need_v, need_j = self.variant != "traj", self.variant == "traj_vel_pose"

@@ -7,13 +7,17 @@ The state normaliser and the action normaliser are DeepMimic's (fixed); the task
 running mean/std. With the warm start, W_task starts at zero, so the initial policy is the
 pretrained walk whatever the task input; W_task (`task_in`) may learn faster than the rest.
 """
+import math
+
 import torch
 from torch import nn
 
 from common.humanoid import STATE_SIZE, TASK_SIZE
 from common.io import DataError, load_torch
+from common.nets import mlp
 
 ACTION_SIZE = 36
+LOG_SQRT_2PI = 0.5 * math.log(2 * math.pi)      # the Gaussian log-density's constant, per dimension
 
 
 class RunningNorm(nn.Module):
@@ -51,12 +55,8 @@ class LocomotionPolicy(nn.Module):
         # first layer split in two: DeepMimic's state weights and the new task weights, so that
         # the two can learn at different rates
         self.task_in = nn.Linear(TASK_SIZE, hidden[0], bias=False)
-        sizes = [STATE_SIZE, *hidden]
-        self.actor = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(sizes, sizes[1:])], []),
-                                   nn.Linear(sizes[-1], ACTION_SIZE))
-        csizes = [STATE_SIZE + TASK_SIZE, *critic_hidden]
-        self.critic = nn.Sequential(*sum([[nn.Linear(a, b), nn.ReLU()] for a, b in zip(csizes, csizes[1:])], []),
-                                    nn.Linear(csizes[-1], 1))
+        self.actor = mlp([STATE_SIZE, *hidden, ACTION_SIZE])
+        self.critic = mlp([STATE_SIZE + TASK_SIZE, *critic_hidden, 1])
 
     def mean_norm_action(self, obs):                # (B, 223) -> normalised action mean (B, 36)
         s = (obs[:, :STATE_SIZE] - self.s_mean) / self.s_std
@@ -73,8 +73,10 @@ class LocomotionPolicy(nn.Module):
         return z * self.a_std + self.a_mean, z, self.log_prob(mu, z)
 
     def log_prob(self, mu, z):
+        """log N(z; mu, noise^2) summed over the action's dimensions:
+        sum_i -(z_i - mu_i)^2 / (2 noise^2) - ln(noise) - 0.5 ln(2 pi)."""
         var = self.noise ** 2
-        return (-0.5 * (z - mu) ** 2 / var - torch.log(self.noise) - 0.9189385332046727).sum(-1)
+        return (-0.5 * (z - mu) ** 2 / var - torch.log(self.noise) - LOG_SQRT_2PI).sum(-1)
 
 
 def load_policy(path):

@@ -9,6 +9,7 @@ the midpoint of two of its joints; every other SMPL joint is derived geometrical
 midpoints and derived joints are marked derived in the output.
 """
 import numpy as np
+import torch
 
 from common.kinematics import axis_rotation, yaw_of
 
@@ -131,12 +132,21 @@ TO_SMPL = {
 SPINE_CHAIN = ["pelvis", "spine1", "spine2", "spine3", "neck"]
 
 
+def body_facing(t):
+    """Horizontal forward direction (..., 2), not normalised, of SMPL-24 joints (..., 24, 3) (numpy
+    or torch), from the hip and shoulder axes: forward = left x up, with left = (left hip - right
+    hip) + (left shoulder - right shoulder); in numpy, NaN joints count as zero."""
+    left = (t[..., IDX["left_hip"], :2] - t[..., IDX["right_hip"], :2]
+            + t[..., IDX["left_shoulder"], :2] - t[..., IDX["right_shoulder"], :2])
+    if isinstance(t, torch.Tensor):
+        return torch.stack([left[..., 1], -left[..., 0]], -1)
+    left = np.nan_to_num(left)
+    return np.stack([left[..., 1], -left[..., 0]], -1)
+
+
 def body_forward(t):
-    """Horizontal unit forward direction (..., 2) of SMPL-24 joints (..., 24, 3), from the hip and
-    shoulder axes (forward = left x up); NaN joints count as zero."""
-    left = np.nan_to_num(t[..., IDX["left_hip"], :2] - t[..., IDX["right_hip"], :2]
-                         + t[..., IDX["left_shoulder"], :2] - t[..., IDX["right_shoulder"], :2])
-    f = np.stack([left[..., 1], -left[..., 0]], -1)
+    """Horizontal unit forward direction (..., 2) of SMPL-24 joints (..., 24, 3) (body_facing)."""
+    f = body_facing(t)
     return f / (np.linalg.norm(f, axis=-1, keepdims=True) + 1e-9)
 
 

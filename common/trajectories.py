@@ -10,6 +10,7 @@ probability p_sharp the path makes one sharp turn of 60-150 deg within 1 s.
 import dataclasses
 
 import numpy as np
+import torch
 
 FPS, POINTS = 2.5, 13            # 0.4 s apart, 4.8 s
 HORIZON = (POINTS - 1) / FPS     # 4.8 s
@@ -58,8 +59,17 @@ def generate(rng, cfg, v0=None, heading0=None, points=POINTS, fps=FPS):
     return np.array(out)
 
 
+def rotate(xy, c, s):
+    """Rotate ground vectors xy (..., 2) (numpy or torch) by the angle of cosine c and sine s
+    (scalars or arrays broadcast against xy[..., 0]):  x' = c x - s y,  y' = s x + c y."""
+    x, y = xy[..., 0], xy[..., 1]
+    stack = torch.stack if isinstance(xy, torch.Tensor) else np.stack
+    return stack([c * x - s * y, s * x + c * y], -1)
+
+
 def rotate_xy(xy, yaw):
-    """Rotate ground vectors (..., 2) by +yaw."""
+    """rotate(xy, cos yaw, sin yaw) of a numpy array as one matrix product (equal to 1e-12; the
+    generated training paths are made with this form)."""
     c, s = np.cos(yaw), np.sin(yaw)
     return xy @ np.array([[c, s], [-s, c]])
 

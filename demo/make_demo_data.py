@@ -1,9 +1,10 @@
 """Make the embedded demo dataset: SYNTHETIC pedestrians built from the pybullet mocap clips.
 
-Writes  demo/demo_tracks.npz    tracks (schema TRACKS), joint_format smpl24, 2.5 fps, world joints
-        demo/demo_actions.csv   action label of every row: scene,person,frame,action
-        demo/demo_planted.npz   where imperfections were planted: person, frame, swap, bad
-        demo/demo_tracks.npz.config.yaml
+Writes  <out_dir>/demo_tracks.npz    tracks (schema TRACKS), joint_format smpl24, 2.5 fps, world joints
+        <out_dir>/demo_actions.csv   action label of every row: scene,person,frame,action
+        <out_dir>/demo_planted.npz   where imperfections were planted: person, frame, swap, bad
+        <out_dir>/demo_tracks.npz.config.yaml
+(out/demo/ by default; the committed copies in demo/ are what it writes, byte for byte)
 
 Nothing here is real data. Each person follows a smooth random path (walkers 0.8-1.6 m/s,
 runners 2.5-3.5 m/s, standers with a slow sway) while a shipped DeepMimic clip (walk, walk
@@ -17,7 +18,7 @@ and turned to face along the path. Then imperfections are planted at known rows:
 Scenes 0-2 are the train split, 3 val, 4 test. `generate` also returns each person's latent state
 and `sample_futures` draws its future from the path model: demo/bayes_bound.py uses them.
 
-    python demo/make_demo_data.py            # rewrites the files in demo/
+    python demo/make_demo_data.py --out-dir demo   # rewrites the committed files in demo/ (the same bytes)
 """
 import dataclasses
 import os
@@ -36,7 +37,7 @@ from common.skeletons import IDX, LR  # noqa: E402
 
 @dataclasses.dataclass
 class Config:
-    out_dir: str = "demo"
+    out_dir: str = "out/demo"        # folder written (demo/ holds the committed copies, the same bytes)
     seed: int = 0
     fps: float = 2.5
     scenes: int = 5

@@ -11,9 +11,10 @@ import pytest
 import torch
 
 import train_htp
-from common.htp import HTPModel, load_htp, load_windows, make_inputs, validity_masks
+from common.htp import HTPModel, load_htp, load_windows, make_inputs, predict, validity_masks
 from common.io import DataError, atomic_save_npz, atomic_torch_save
-from common.locoval import LocoVal
+from common.locoval import LocoVal, score_predictions
+from common import metrics
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -56,6 +57,16 @@ def _args(tmp_path, data, **kw):
 @pytest.fixture
 def data(tmp_path):
     return _tracks(str(tmp_path / "tracks.npz"))
+
+
+@pytest.fixture
+def one_thread():
+    """torch on one thread for the test (as the DDP ranks run: OMP_NUM_THREADS=1): these tiny models
+    gain nothing from more, and lose seconds to a busy machine's other jobs."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
 
 
 @pytest.mark.parametrize("heads", [1, 20])
@@ -106,7 +117,7 @@ def test_emloco_gradient_reaches_predictor_not_locoval(data, tmp_path):
     inp = make_inputs(w, np.arange(8), 9)
     model = HTPModel(9, 12, heads=3, d_model=16, layers=1, social_layers=1, attn_heads=2)
     opt = torch.optim.Adam(model.parameters(), lr=1e-2)
-    loss = train_htp.emloco_loss(locoval, inp, model(inp), 2.5)
+    loss, _ = train_htp.emloco_loss(locoval, inp, model(inp), 2.5)
     loss.backward()
     assert all(p.grad is None and not p.requires_grad for p in locoval.parameters())
     assert model.head[-1].weight.grad.abs().sum() > 0
@@ -124,13 +135,28 @@ def test_emloco_min_speed_leaves_slow_samples_out(data, tmp_path):
     inp["obs"][:4, -2] = inp["obs"][:4, -1]                  # samples 0-3 observed standing: v_root0 = 0
     model = HTPModel(9, 12, heads=3, d_model=16, layers=1, social_layers=1, attn_heads=2)
     pred = model(inp).detach().requires_grad_(True)
-    loss = train_htp.emloco_loss(locoval, inp, pred, 2.5, min_speed=0.3)
+    loss, _ = train_htp.emloco_loss(locoval, inp, pred, 2.5, min_speed=0.3)
     loss.backward()
     assert (pred.grad[:4] == 0).all() and pred.grad[4:].abs().sum() > 0
     # the moving samples' loss alone; 0 keeps every sample (the seed's loss)
     moving = {k: v[4:] for k, v in inp.items()}
-    assert torch.allclose(loss, train_htp.emloco_loss(locoval, moving, pred[4:], 2.5, min_speed=0.3))
-    assert not torch.allclose(loss, train_htp.emloco_loss(locoval, inp, pred, 2.5))
+    assert torch.allclose(loss, train_htp.emloco_loss(locoval, moving, pred[4:], 2.5, min_speed=0.3)[0])
+    assert not torch.allclose(loss, train_htp.emloco_loss(locoval, inp, pred, 2.5)[0])
+
+
+def test_emloco_loss_reports_the_share_of_saturated_scores(data, tmp_path):
+    from common.locoval import load_locoval
+    locoval = load_locoval(_locoval(str(tmp_path / "lv.pt")))
+    w = load_windows(data, "train", 9, 12, 2.5)
+    inp = make_inputs(w, np.arange(8), 9)
+    pred = HTPModel(9, 12, heads=3, d_model=16, layers=1, social_layers=1, attn_heads=2)(inp).detach()
+    loss, share = train_htp.emloco_loss(locoval, inp, pred, 2.5)
+    s = score_predictions(locoval, inp["obs"], pred, 2.5, inp["pose"])              # (8, 3)
+    posed = inp["pose_valid"][:, -1].bool()                   # the pose LocoVal scores samples with a last pose
+    assert 0 < posed.sum() and loss == pytest.approx(float(((s[posed] - 1) ** 2).mean()))
+    assert share == pytest.approx(float(((s[posed] < 0.01) | (s[posed] > 0.99)).float().mean()))
+    locoval.net[-1].bias.data += 100.0                                              # every score -> 1
+    assert train_htp.emloco_loss(locoval, inp, pred, 2.5)[1] == 1.0
 
 
 def test_train_people_keeps_whole_people_the_same_for_every_seed(data):
@@ -163,7 +189,7 @@ def test_momentary_observation_uses_no_unseen_frame(data, tmp_path):
     assert all(torch.equal(a[k], b[k]) for k in a)
     pa, pb = model(a), model(b)
     assert torch.equal(pa, pb)
-    assert torch.equal(train_htp.emloco_loss(locoval, a, pa, 2.5), train_htp.emloco_loss(locoval, b, pb, 2.5))
+    assert torch.equal(train_htp.emloco_loss(locoval, a, pa, 2.5)[0], train_htp.emloco_loss(locoval, b, pb, 2.5)[0])
 
 
 def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
@@ -188,9 +214,28 @@ def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
         train_htp.main(_args(part, data, epochs=6, alpha=0.5, locoval=other, heads=2, resume="true"))
 
 
-def test_alpha_sweep_writes_table(data, tmp_path):
+def _md_rows(text):
+    """[cells] of every markdown table row of text but the rule rows, in order."""
+    return [[c.strip() for c in line.strip().strip("|").split("|")]
+            for line in text.splitlines() if line.startswith("|") and not line.startswith("| ---")]
+
+
+def _mean_std(values):
+    """The table's cell for one metric over seeds: mean ± population std (ddof 0) of the values
+    that are not NaN, by hand; a dash when every value is NaN."""
+    v = [x for x in values if x == x]
+    if not v:
+        return "—"
+    mean = sum(v) / len(v)
+    return f"{mean:.3f} ± {(sum((x - mean) ** 2 for x in v) / len(v)) ** 0.5:.3f}"
+
+
+def test_alpha_sweep_writes_table(data, tmp_path, one_thread):
+    """Every cell of table.md is the mean ± std over seeds of its alpha's runs in table.json, and
+    those runs' numbers are their checkpoints' test metrics."""
+    from common.locoval import load_locoval
     lv = _locoval(str(tmp_path / "lv.pt"))
-    train_htp.main(_args(tmp_path, data, epochs=1, heads=2, locoval=lv, alphas="[0,1]", seeds="[0,1]",
+    train_htp.main(_args(tmp_path, data, epochs=1, heads=2, locoval=lv, alphas="[0,1]", seeds="[0,1]", lr=3e-3,
                          sweep_dir=str(tmp_path / "sweep")))
     table = open(tmp_path / "sweep" / "table.md").read()
     assert "| 0 |" in table and "| 1 |" in table and "+ filter" in table
@@ -199,6 +244,46 @@ def test_alpha_sweep_writes_table(data, tmp_path):
     runs = json.load(open(tmp_path / "sweep" / "table.json"))["runs"]
     assert "validation minADE" in table
     assert all(r["val"] == pytest.approx(float(torch.load(r["checkpoint"], weights_only=False)["best_val"])) for r in runs)
+    assert sorted((r["alpha"], r["seed"]) for r in runs) == [(0.0, 0), (0.0, 1), (1.0, 0), (1.0, 1)]
+    assert table.startswith(f"Test split of `{data}`, K = 2, obs 9 frames, 1 epochs, seeds [0, 1] "
+                            "(mean ± std over seeds).")
+
+    # the runs' numbers: each checkpoint's test-split metrics, recomputed by hand
+    w = load_windows(data, "test", 9, 12, 2.5)
+    locoval = load_locoval(lv)
+    for r in runs:
+        model, ck = load_htp(r["checkpoint"])
+        assert (ck["config"]["alpha"], ck["config"]["seed"]) == (r["alpha"], r["seed"])
+        pred = predict(model, w, 9)                                     # (W, 2, 12, 2)
+        err = np.linalg.norm(pred - w["pred"][:, None], axis=-1)                  # (W, K, 12)
+        ade, fde = err.mean(-1), err[..., -1]
+        assert r["ADE"] == pytest.approx(ade.mean(), rel=1e-5) and r["FDE"] == pytest.approx(fde.mean(), rel=1e-5)
+        assert r["minADE"] == pytest.approx(ade.min(1).mean(), rel=1e-5)
+        assert r["minFDE"] == pytest.approx(fde.min(1).mean(), rel=1e-5)
+        t = lambda a: torch.as_tensor(a, dtype=torch.float32)                    # noqa: E731
+        with torch.no_grad():
+            scores = score_predictions(locoval, t(w["obs"]), t(pred), 2.5, t(w["obs_pose"])).numpy()
+        assert r["score"] == pytest.approx(scores.mean(), rel=1e-5)
+        keep = scores >= 0.8
+        keep[~keep.any(1), scores[~keep.any(1)].argmax(1)] = True                # fallback: the best head
+        assert r["filter"]["rejected_share"] == pytest.approx((~keep).mean())
+        assert r["filter"]["ADE"] == pytest.approx(((ade * keep).sum(1) / keep.sum(1)).mean(), rel=1e-5)
+
+    # the table's cells: mean ± std over the seeds of each alpha, formatted
+    lines = _md_rows(table)
+    assert [c[0] for c in lines] == ["alpha", "0", "1", "alpha", "0 + filter", "1 + filter"]
+    assert lines[0][1:] == ["ADE", "FDE", "minADE", "minFDE", "mean LocoVal score", "validation minADE"]
+    assert lines[3][1:] == ["ADE", "FDE", "minADE", "minFDE", "rejected ADE", "rejected FDE", "rejected heads"]
+    rows = {c[0]: c[1:] for c in lines}
+    keys = ["ADE", "FDE", "minADE", "minFDE", "score"]
+    fkeys = ["ADE", "FDE", "minADE", "minFDE", "rejected_ADE", "rejected_FDE"]
+    for a in ("0", "1"):
+        rs = [r for r in runs if r["alpha"] == float(a)]
+        assert len(rs) == 2
+        assert rows[a] == [_mean_std([r[k] for r in rs]) for k in keys] + [_mean_std([r["val"] for r in rs])]
+        share = sum(r["filter"]["rejected_share"] for r in rs) / len(rs)
+        assert rows[f"{a} + filter"] == [_mean_std([r["filter"][k] for r in rs]) for k in fkeys] + [f"{100 * share:.1f} %"]
+    assert rows["0"] != rows["1"]                          # the rows tell the alphas apart
 
 
 def test_bad_settings_stop_clearly(data, tmp_path):
@@ -214,22 +299,88 @@ def test_bad_settings_stop_clearly(data, tmp_path):
         train_htp.main(_args(tmp_path, path, locoval=lv))
 
 
-def test_ddp_two_ranks_gloo(data, tmp_path):
+_RANK_DUMP = """import os, sys
+sys.path.insert(0, {repo!r})
+import torch
+import train_htp
+model = train_htp.main(sys.argv[1:])                  # what `python train_htp.py ...` runs
+torch.save(model.state_dict(), os.environ["EMLOCO_DUMP"] + ".rank" + os.environ["RANK"] + ".pt")
+"""
+
+
+def test_ddp_two_ranks_gloo(data, tmp_path, one_thread):
+    """Two gloo ranks end with the same weights, and with those of one process on the same data.
+
+    train() gives rank r the share perm[r::2] of one permutation that every rank draws from the same
+    seeded generator, so step b of rank 0 has perm[2bB : 2(b+1)B : 2] and rank 1 the odd positions:
+    together the single process's step b at batch 2B. With no masking or rotation randomness
+    (p_* = 0, rotate false; the masks' draws only move the generator, which matters from the next
+    epoch's permutation on, hence one epoch), no dropout and an even number of windows (equal-size
+    halves, the last step too), every loss term (L_T: mean over samples of min over heads; L_E of a
+    traj_vel LocoVal: mean over samples and heads) is a mean over the batch, so DDP's average of the
+    two ranks' gradients is the whole batch's gradient; gradient clipping and Adam then see the same
+    gradient. Exact up to float rounding, except where the exact gradient is 0: the key part of each
+    attention in_proj_bias (softmax ignores a shift common to every key), where Adam's m / sqrt(v)
+    turns rounding noise into steps of up to lr: those are held to Adam's bound instead (with
+    betas (0.9, 0.999) a run moves a weight at most 1 lr in step 1 and 1.0014 lr in step 2, so two
+    runs differ by at most 4.003 lr; measured 2.7e-5 at lr 1e-3)."""
+    lv = _locoval(str(tmp_path / "lv.pt"), "traj_vel")
+    lr, batch, d_model = 1e-3, 16, 16
+    n = len(load_windows(data, "train", 9, 12, 2.5)["obs"])
+    steps = -(-(n // 2) // batch)
+    assert n % 2 == 0 and steps == 2                          # 36 windows: steps of 16 + 2 per rank
+    same = dict(epochs=1, heads=2, alpha=0.5, locoval=lv, lr=lr, rotate="false",
+                p_modality=0, p_keypoint=0, p_frame=0, p_location=0)
+    wrapper = tmp_path / "rank.py"
+    wrapper.write_text(_RANK_DUMP.format(repo=REPO))
+    ddp = tmp_path / "ddp"
+    ddp.mkdir()
     cmd = [sys.executable, "-m", "torch.distributed.run", "--nproc_per_node=2", "--master_port=29533",
-           os.path.join(REPO, "train_htp.py"), *_args(tmp_path, data, epochs=1)]
+           str(wrapper), *_args(ddp, data, batch=batch, **same)]
     r = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True, timeout=240,
-                       env={**os.environ, "OMP_NUM_THREADS": "1"})
+                       env={**os.environ, "OMP_NUM_THREADS": "1", "EMLOCO_DUMP": str(ddp / "htp.pt")})
     assert r.returncode == 0, r.stderr[-2000:]
-    assert os.path.exists(tmp_path / "htp.pt")
+    assert os.path.exists(ddp / "htp.pt")
+    rank0, rank1 = (torch.load(ddp / f"htp.pt.rank{k}.pt") for k in (0, 1))
+    saved = torch.load(ddp / "htp.pt", weights_only=False)
+    # the ranks: bit for bit (same broadcast start, the same all-reduced gradients: a + b == b + a)
+    assert rank0.keys() == rank1.keys() and all(torch.equal(rank0[k], rank1[k]) for k in rank0)
+    assert all(torch.equal(saved["model"][k], rank0[k]) for k in rank0)       # rank 0 wrote them
+
+    def single(folder, b):
+        folder.mkdir()
+        argv = _args(folder, data, batch=b, **same)
+        cfg = train_htp.load_config(train_htp.Config, argv, None, os.path.join(REPO, "configs", "train_htp.yaml"))
+        model = train_htp.train(cfg)[0]             # main() without the test-split pass
+        return model.state_dict(), torch.load(folder / "htp.pt", weights_only=False)
+
+    def gap(a, b):               # (largest difference off the key biases, largest on them)
+        off, on = 0.0, 0.0
+        for k in a:
+            d = (a[k] - b[k]).abs()
+            if k.endswith("in_proj_bias"):
+                on = max(on, float(d[d_model:2 * d_model].max()))
+                d = torch.cat([d[:d_model], d[2 * d_model:]])
+            off = max(off, float(d.max()))
+        return off, on
+
+    whole, whole_ck = single(tmp_path / "one", 2 * batch)     # one process, the two halves together
+    off, on = gap(whole, rank0)
+    assert off <= 1e-5, off             # 1 % of one Adam step (lr); measured 3e-8
+    assert on <= 4.004 * lr, on
+    assert whole_ck["best_val"] == pytest.approx(saved["best_val"], rel=1e-5)
+    # the tolerance tells the maths apart: one process at the rank's batch takes other steps
+    other, _ = single(tmp_path / "half", batch)
+    assert gap(other, rank0)[0] > 100 * 1e-5
 
 
 def test_evaluate_htp_writes_a_checked_predictions_file(data, tmp_path):
-    import evaluate
+    import evaluate  # the CLI
     from common.io import read_npz
     train_htp.main(_args(tmp_path, data, epochs=1, heads=3, obs_frames=2))
     out = str(tmp_path / "pred.npz")
     evaluate.main(["htp", "--checkpoint", str(tmp_path / "htp.pt"), "--out", out])
-    p = evaluate.check_predictions(read_npz(out), out)
+    p = metrics.check_predictions(read_npz(out), out)
     w = load_windows(data, "test", 9, 12, 2.5)
     assert p["pred"].shape == (len(w["obs"]), 3, 12, 2) and p["obs"].shape == (len(w["obs"]), 2, 2)
     assert np.allclose(p["obs"], w["obs"][:, -2:]) and p["obs_pose"].shape[1] == 2

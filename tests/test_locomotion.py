@@ -1,6 +1,8 @@
 """The humanoid environment, the shipped checkpoint reader, PPO and the locomotion evaluation."""
 import csv
 import dataclasses
+import json
+import math
 import os
 
 import numpy as np
@@ -9,8 +11,9 @@ import torch
 
 import evaluate
 import train_locomotion
-from common.humanoid import (JOINT_IDS, STATE_SIZE, TASK_SIZE, HumanoidEnv, InitialStates, MotionLibrary,
-                             heading_yup, place, qmul, qrot, qyaw_yup, standing_path)
+from common import cases, rollouts
+from common.humanoid import (JOINT_IDS, START_PHASE, STATE_SIZE, TASK_SIZE, HumanoidEnv, InitialStates,
+                             MotionLibrary, heading_yup, place, qmul, qrot, qyaw_yup, standing_path)
 from common.io import DataError, atomic_save_npz
 from common.policy import LocomotionPolicy, load_policy
 
@@ -145,16 +148,14 @@ def test_lead_moves_the_shown_path_along_it_but_not_the_measured_distance(env, l
 def test_speed_set_phase_clock_follows_the_path_speed_within_its_bounds(env, lib, pretrained):
     """phase_speed 0 (and any exponent on a path at or below the clip's speed) advances the phase at
     the clip's rate; on a path at 1.6 x the clip's speed exponent 1 runs it 1.5 x (the cap) and
-    exponent 0.5 sqrt(1.6) x; with phase_min 0.5, exponent 1 runs it 0.6 x on a path at 0.6 x the
-    clip's speed and 0.5 x (the floor) on a standing path."""
+    exponent 0.5 sqrt(1.6) x."""
     from common.humanoid import PHASE_RATE_MAX
     state = place(lib.state("humanoid3d_walk.txt", 0.4), [0.0, 0.0], 0.7)
-    clocked = {(e, m): HumanoidEnv(library=lib, phase_speed=e, phase_min=m) for e, m in ((0.5, 1.0), (1.0, 1.0), (1.0, 0.5))}
-    assert clocked[1.0, 1.0].clip_speed == pytest.approx(0.98, abs=0.02)
+    clocked = {e: HumanoidEnv(library=lib, phase_speed=e) for e in (0.5, 1.0)}
+    assert clocked[1.0].clip_speed == pytest.approx(0.98, abs=0.02)
     steps = 15
-    for speed, rates in ((0.0, {(0.5, 1.0): 1.0, (1.0, 1.0): 1.0, (1.0, 0.5): 0.5}),
-                         (0.6, {(0.5, 1.0): 1.0, (1.0, 1.0): 1.0, (1.0, 0.5): 0.6}),
-                         (1.6, {(0.5, 1.0): np.sqrt(1.6), (1.0, 1.0): PHASE_RATE_MAX, (1.0, 0.5): PHASE_RATE_MAX})):
+    for speed, rates in ((0.0, {0.5: 1.0, 1.0: 1.0}), (0.6, {0.5: 1.0, 1.0: 1.0}),
+                         (1.6, {0.5: np.sqrt(1.6), 1.0: PHASE_RATE_MAX})):
         traj = np.outer(np.arange(13) / 2.5, [speed * env.clip_speed, 0.0])
         for e, rate in rates.items():
             for x in (env, clocked[e]):
@@ -175,10 +176,10 @@ def test_speed_set_phase_clock_follows_the_path_speed_within_its_bounds(env, lib
 def test_case_starts_without_a_pose_use_the_start_phase(lib):
     states = InitialStates(lib)
     traj = np.outer(np.arange(13) / 2.5, [1.0, 0.0])
-    fixed = [evaluate.case_state(states, traj[None], None, None, 0, seed, evaluate.START_PHASE).phase
+    fixed = [rollouts.case_state(states, traj[None], None, None, 0, seed, START_PHASE).phase
              for seed in (0, 1)]
-    assert fixed == [pytest.approx(evaluate.START_PHASE)] * 2
-    drawn = [evaluate.case_state(states, traj[None], None, None, 0, seed, None).phase for seed in (0, 0, 1)]
+    assert fixed == [pytest.approx(START_PHASE)] * 2
+    drawn = [rollouts.case_state(states, traj[None], None, None, 0, seed, None).phase for seed in (0, 0, 1)]
     assert drawn[0] == drawn[1] != drawn[2]                    # seeded by (seed, case)
 
 
@@ -290,6 +291,103 @@ def test_tiny_ppo_run_changes_parameters_and_resumes(tmp_path):
     assert "actor_opt" not in torch.load(out, weights_only=False)          # slim; optimisers in .resume.pt
 
 
+class _ScriptedEnv:
+    """A stand-in for HumanoidEnv whose step k reports dist dists[k] and falls at step fall_at
+    (0-based; None: never): the rollout record is what the test chose."""
+
+    def __init__(self, dists, fall_at=None):
+        self.dists, self.fall_at, self.steps, self.reset_with = list(dists), fall_at, 0, None
+
+    def reset(self, state, traj, fps):
+        self.reset_with, self.steps = (state, traj, fps), 0
+        return np.zeros(STATE_SIZE + TASK_SIZE, np.float32)
+
+    def step(self, a, training=True):
+        assert not training and a.dtype == np.float64 and a.shape == (36,)
+        assert self.steps < len(self.dists), "stepped past the end of the rollout or after a fall"
+        d, fell = self.dists[self.steps], self.steps == self.fall_at
+        self.steps += 1
+        return np.full(STATE_SIZE + TASK_SIZE, self.steps, np.float32), 0.0, fell, {"dist": d, "fell": fell}
+
+
+class _FixedPolicy:
+    def __init__(self):
+        self.seen = []
+
+    def act(self, obs, deterministic=False):
+        assert deterministic and obs.shape == (1, STATE_SIZE + TASK_SIZE)
+        self.seen.append(float(obs[0, 0]))
+        return torch.zeros(1, 36), None, None
+
+
+def _scripted(dists, fall_at=None):
+    """(dists, fall_at) of a hand-built record: fall_at cuts dists after the falling step."""
+    return _ScriptedEnv(dists if fall_at is None else dists[:fall_at + 1], fall_at)
+
+
+def test_rollout_metrics_of_a_hand_built_record():
+    """rollout's metrics against their definitions (common/rollouts.py), computed by hand: S = 4.8 s
+    x 30 Hz = 144 steps; after a fall d = inf, so plausibility sums the steps up to the fall only."""
+    S = 144
+    assert round(rollouts.HORIZON * rollouts.CONTROL_HZ) == S
+    traj, state = np.zeros((13, 2)), object()
+    # no fall: 72 steps on the path, then 72 steps 1 m off it
+    env, policy = _ScriptedEnv([0.0] * 72 + [1.0] * 72), _FixedPolicy()
+    frames = []
+    r = rollouts.rollout(env, policy, state, traj, record=lambda e, k: frames.append((e, k)))
+    assert env.reset_with == (state, traj, 2.5) and env.steps == S
+    assert policy.seen == list(range(S))                 # each action from the latest observation
+    assert frames == [(env, k) for k in range(S)]
+    assert r == {"fell": False, "time_to_fall": 4.8, "mean_error": 0.5, "final_error": 1.0,
+                 "plausibility": pytest.approx((72 * 1.0 + 72 * np.exp(-2.0)) / 144)}
+    assert r["plausibility"] == pytest.approx(0.5676676416)     # (1 + e^-2) / 2
+    # a fall at step 35 (the 36th step) on the path: 36 of 144 terms are exp(0) = 1, the rest 0
+    env = _scripted([0.0] * S, fall_at=35)
+    r = rollouts.rollout(env, _FixedPolicy(), state, traj)
+    assert env.steps == 36
+    assert r == {"fell": True, "time_to_fall": pytest.approx(36 / 30), "mean_error": 0.0, "final_error": 0.0,
+                 "plausibility": 0.25}
+    # d_s = 0.01 s m, falling at step 59: the errors of the 60 steps up to the fall
+    d = [0.01 * s for s in range(S)]
+    env = _scripted(d, fall_at=59)
+    r = rollouts.rollout(env, _FixedPolicy(), state, traj)
+    total = 0.0
+    for s in range(60):
+        total += math.exp(-2 * (0.01 * s) ** 2)
+    assert env.steps == 60
+    assert r["fell"] and r["time_to_fall"] == pytest.approx(2.0)
+    assert r["mean_error"] == pytest.approx(0.295) and r["final_error"] == pytest.approx(0.59)
+    assert r["plausibility"] == pytest.approx(total / 144) and r["plausibility"] == pytest.approx(0.336802, abs=1e-6)
+
+
+def test_rollout_cases_success_rule_at_its_radius(monkeypatch):
+    """success = not fell and mean_error <= SUCCESS_RADIUS (0.3 m): at the radius a case succeeds,
+    1 um past it not; a fall fails a case whatever its error. The rollouts run in rollout_cases'
+    forked workers on scripted environments (case i's path starts at x = i to say which)."""
+    assert rollouts.SUCCESS_RADIUS == 0.3
+    S = 144
+    script = [([0.3] * S, None), ([0.3 + 1e-6] * S, None), ([0.3 - 1e-6] * S, None),
+              ([0.1] * S, 10), ([0.0] * 72 + [1.0] * 72, None)]
+    monkeypatch.setattr(rollouts, "load_policy", lambda checkpoint: None)
+    monkeypatch.setattr(rollouts, "_init_worker", lambda checkpoint: rollouts._worker.update(states=None, skills=None))
+    monkeypatch.setattr(rollouts, "case_state", lambda *a: None)
+    monkeypatch.setattr(rollouts, "skill_for", lambda skills, traj: (_scripted(*script[int(traj[0, 0])]), _FixedPolicy()))
+    traj = np.zeros((len(script), 13, 2))
+    traj[:, :, 0] = np.arange(len(script))[:, None]
+    out = rollouts.rollout_cases("scripted.pt", traj, workers=1)
+    assert out["mean_error"][0] == rollouts.SUCCESS_RADIUS              # exactly at the radius
+    assert out["mean_error"][1] > rollouts.SUCCESS_RADIUS > out["mean_error"][2]
+    assert out["success"].tolist() == [True, False, True, False, False]
+    assert out["fell"].tolist() == [False, False, False, True, False]
+    assert out["time_to_fall"] == pytest.approx([4.8, 4.8, 4.8, 11 / 30, 4.8])
+    assert out["mean_error"][3:] == pytest.approx([0.1, 0.5]) and out["final_error"] == pytest.approx([0.3, 0.300001, 0.299999, 0.1, 1.0])
+    e = lambda d: math.exp(-2 * d * d)                                  # noqa: E731
+    assert out["plausibility"] == pytest.approx([e(0.3), e(0.300001), e(0.299999), 11 * e(0.1) / 144, (1 + e(1.0)) / 2])
+    assert rollouts.summary(out) == pytest.approx({"cases": 5, "success_rate": 0.4, "no_fall_rate": 0.8,
+                                                   "mean_error_m": (0.3 + 0.300001 + 0.299999 + 0.1 + 0.5) / 5,
+                                                   "mean_plausibility": out["plausibility"].mean()})
+
+
 def test_evaluate_locomotion_contract(tmp_path):
     cases = tmp_path / "cases.npz"
     evaluate.main(["cases", "--n", "2", "--out", str(cases)])
@@ -304,6 +402,14 @@ def test_evaluate_locomotion_contract(tmp_path):
     for k in ("fell", "time_to_fall", "mean_error", "final_error", "plausibility", "success"):
         assert r[k].shape == (2,)
     assert ((r["plausibility"] >= 0) & (r["plausibility"] <= 1)).all()
+    # the rules between the metrics: success, time to fall (whole control steps), the terms counted
+    assert np.array_equal(r["success"], ~r["fell"] & (r["mean_error"] <= rollouts.SUCCESS_RADIUS))
+    assert np.allclose(r["time_to_fall"][~r["fell"]], 4.8) and (r["time_to_fall"][r["fell"]] < 4.8).all()
+    steps = r["time_to_fall"] * 30
+    assert np.allclose(steps, np.round(steps)) and (r["plausibility"] <= steps / 144 + 1e-12).all()
+    s = json.load(open(str(out) + ".summary.json"))
+    assert s["success_rate"] == pytest.approx(r["success"].mean())
+    assert s["mean_plausibility"] == pytest.approx(r["plausibility"].mean())
     assert os.path.getsize(str(out) + ".film.png") > 10000
 
 
@@ -318,7 +424,7 @@ def test_bad_case_files(tmp_path, case, msg):
     f = tmp_path / "c.npz"
     atomic_save_npz(f, **data)
     with pytest.raises(DataError, match=msg):
-        evaluate.check_cases(dict(np.load(f)), str(f))
+        cases.check_cases(dict(np.load(f)), str(f))
 
 
 def test_bad_checkpoint(tmp_path):
@@ -331,18 +437,14 @@ def test_bad_checkpoint(tmp_path):
         load_policy(str(bad))
 
 
-def test_episodes_from_real_paths_and_converted_poses(tmp_path, chdir_repo):
-    import convert_poses
-    poses = str(tmp_path / "poses.npz")
-    convert_poses.main(["--input", "demo/demo_tracks.npz", "--out", poses, "--fit-iters", "20"])
-    cfg = train_locomotion.Config(real_paths="demo/demo_tracks.npz", init_poses=poses,
-                                  p_real_paths=1.0, p_init_poses=1.0)
-    paths, pose = train_locomotion.load_sources(cfg)
-    assert paths.shape[1:] == (13, 2) and np.allclose(paths[:, 0], 0) and pose.shape[1:] == (24, 3)
+def test_episodes_from_real_paths(chdir_repo):
+    cfg = train_locomotion.Config(real_paths="demo/demo_tracks.npz", p_real_paths=1.0)
+    paths = train_locomotion.load_real_paths(cfg)
+    assert paths.shape[1:] == (13, 2) and np.allclose(paths[:, 0], 0)
     from common.trajectories import GeneratorConfig
     rng = np.random.default_rng(0)
     states = InitialStates()
-    state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), paths, pose)
+    state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), paths)
     lengths = np.linalg.norm(np.diff(traj, axis=0), axis=-1)
     assert any(np.allclose(lengths, np.linalg.norm(np.diff(p, axis=0), axis=-1)) for p in paths)
 
@@ -366,17 +468,17 @@ def test_fast_and_slow_skills_are_saved_and_take_their_paths(tmp_path, lib):
     base = ["--workers", "1", "--steps-per-worker", "32", "--minibatch", "32", "--epochs", "1"]
     for out, seed, clock in ((fast, "0", "1.0"), (slow, "1", "0.5")):
         train_locomotion.main(base + ["--out", out, "--iterations", "1", "--critic-warmup", "0", "--actor-lr", "1e-3",
-                                      "--seed", seed, "--phase-speed", "1.0", "--phase-min", clock])
+                                      "--seed", seed, "--phase-speed", clock])
     train_locomotion.main(base + ["--out", walk, "--iterations", "0", "--fast-from", fast, "--fast-speed", "1.3",
                                   "--slow-from", slow, "--slow-below", "0.5"])
     f, s = load_policy(fast)[0], load_policy(slow)[0]
     w, ck = load_policy(walk)
-    skills = evaluate.skills(w, ck, InitialStates(lib))
+    skills = rollouts.skills(w, ck, InitialStates(lib))
     line = lambda v: np.outer(np.arange(13) / 2.5, [v, 0.0])         # noqa: E731
-    for v, policy, clock in ((0.3, s, (1.0, 0.5)), (0.49, s, (1.0, 0.5)), (0.51, w, (0.0, 1.0)),
-                             (1.29, w, (0.0, 1.0)), (1.31, f, (1.0, 1.0)), (3.0, f, (1.0, 1.0))):
-        env, p = evaluate.skill_for(skills, line(v))
-        assert (env.phase_speed, env.phase_min) == clock
+    for v, policy, clock in ((0.3, s, 0.5), (0.49, s, 0.5), (0.51, w, 0.0), (1.29, w, 0.0), (1.31, f, 1.0),
+                             (3.0, f, 1.0)):
+        env, p = rollouts.skill_for(skills, line(v))
+        assert env.phase_speed == clock
         assert all(torch.equal(x, y) for x, y in zip(p.state_dict().values(), policy.state_dict().values()))
     for a, b in ((f, w), (s, w), (f, s)):
         assert not any(torch.equal(x, y) for x, y in zip(a.actor.parameters(), b.actor.parameters()))
@@ -390,14 +492,14 @@ def test_fast_and_slow_skills_are_saved_and_take_their_paths(tmp_path, lib):
 
 def test_slow_episodes_start_and_stay_slow():
     from common.trajectories import GeneratorConfig
-    cfg = train_locomotion.Config(p_slow=1.0, slow_speed=0.3)
+    cfg = train_locomotion.Config(p_slow=1.0)
     rng = np.random.default_rng(0)
     states = InitialStates()
     for _ in range(5):
-        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), None, None)
+        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig())
         speeds = np.linalg.norm(np.diff(traj, axis=0), axis=-1) * 2.5
-        assert speeds.max() <= 0.3 + 1e-9
-        assert np.hypot(state.base_vel[0], state.base_vel[2]) <= 0.3 + 1e-9
+        assert speeds.max() <= train_locomotion.SLOW_SPEED + 1e-9
+        assert np.hypot(state.base_vel[0], state.base_vel[2]) <= train_locomotion.SLOW_SPEED + 1e-9
 
 
 def test_case_start_episodes_start_as_evaluate_starts_a_case():
@@ -407,7 +509,7 @@ def test_case_start_episodes_start_as_evaluate_starts_a_case():
     rng = np.random.default_rng(0)
     states = InitialStates()
     for _ in range(5):
-        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), None, None)
+        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig())
         expected = states.for_case(traj, (traj[1] - traj[0]) * 2.5, None, rng, phase=START_PHASE)
         assert state.phase == pytest.approx(START_PHASE)
         assert np.allclose(state.base_pos, expected.base_pos) and np.allclose(state.base_orn, expected.base_orn)
@@ -416,14 +518,14 @@ def test_case_start_episodes_start_as_evaluate_starts_a_case():
 
 def test_free_v0_episodes_start_at_a_speed_of_their_own_along_the_path():
     from common.trajectories import GeneratorConfig
-    cfg = train_locomotion.Config(p_case_start=1.0, p_v0_free=1.0, v0_free_max=1.2)
+    cfg = train_locomotion.Config(p_case_start=1.0, p_v0_free=1.0)
     rng = np.random.default_rng(0)
     states = InitialStates()
     gaps = []
     for _ in range(10):
-        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig(), None, None)
+        state, traj = train_locomotion.new_episode(rng, states, cfg, GeneratorConfig())
         v, first = np.array([state.base_vel[0], -state.base_vel[2]]), (traj[1] - traj[0]) * 2.5
-        assert np.linalg.norm(v) <= 1.2 + 1e-9
+        assert np.linalg.norm(v) <= train_locomotion.V0_FREE_MAX + 1e-9
         if min(np.linalg.norm(v), np.linalg.norm(first)) > 0.1:          # along the path's start
             assert v @ first / np.linalg.norm(v) / np.linalg.norm(first) > 0.9
         gaps.append(abs(np.linalg.norm(v) - np.linalg.norm(first)))
@@ -451,7 +553,7 @@ def test_style_clip_is_saved_and_sets_the_rollouts_clock(tmp_path, lib):
     train_locomotion.main(["--out", out, "--workers", "1", "--steps-per-worker", "16", "--minibatch", "16",
                            "--iterations", "1", "--style-clip", "humanoid3d_run.txt"])
     _, ck = load_policy(out)
-    env = evaluate.policy_env(ck, InitialStates(lib))
+    env = rollouts.policy_env(ck, InitialStates(lib))
     assert env.cycle == pytest.approx(lib.duration("humanoid3d_run.txt"))
     env.close()
     with pytest.raises(DataError, match="unknown clip 'humanoid3d_sprint.txt'"):

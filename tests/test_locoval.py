@@ -1,10 +1,13 @@
 """The LocoVal: canonicalisation, frozen gradients, checkpoints, a tiny training run, scoring."""
+import math
+
 import numpy as np
 import pytest
 import torch
 
 import evaluate
 import train_locoval
+from common import rollouts
 from common.io import DataError, atomic_save_npz
 from common.locoval import VARIANTS, LocoVal, LocoValEnsemble, heading, inputs_from_predictions, load_locoval
 
@@ -122,7 +125,7 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
     assert "sha256" in str(cache["policy"]) and cache["train_traj"].shape == (24, 13, 2)
     assert ((cache["train_plausibility"] >= 0) & (cache["train_plausibility"] <= 1)).all()
     # the variants without j0 learn the rollouts from evaluate.py's pose-less start
-    free = evaluate.rollout_cases(str(policy), cache["test_traj"], cache["test_vel"], None, 1)
+    free = rollouts.rollout_cases(str(policy), cache["test_traj"], cache["test_vel"], None, 1)
     assert np.array_equal(cache["test_nopose_plausibility"], free["plausibility"])
     assert not np.array_equal(cache["test_nopose_plausibility"], cache["test_plausibility"])
     model = load_locoval(str(tmp_path / "locoval_traj.pt"), "traj")
@@ -163,10 +166,77 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
     out = evaluate.main(["score", "--checkpoint", str(tmp_path / "locoval_traj_vel.pt"),
                          "--cases", str(cases), "--out", str(tmp_path / "s.npz")])
     assert out["plausibility"].shape == (8,)
+    single = load_locoval(str(tmp_path / "locoval_traj_vel.pt"), "traj_vel")     # the same network, called directly
+    assert np.allclose(out["plausibility"], single(tau, v).numpy(), rtol=0, atol=1e-6)
+    assert np.array_equal(np.load(tmp_path / "s.npz")["plausibility"], out["plausibility"])
     with pytest.raises(DataError, match="needs \\['velocity', 'pose'\\]"):
         atomic_save_npz(cases, trajectory=cache["test_traj"])
         evaluate.main(["score", "--checkpoint", str(tmp_path / "locoval_traj_vel_pose.pt"),
                        "--cases", str(cases), "--out", str(tmp_path / "s.npz")])
+
+
+def _save_locoval(path, model, hidden):
+    torch.save({"kind": "locoval", "variant": model.variant, "hidden": list(hidden), "model": model.state_dict()}, path)
+    return str(path)
+
+
+def _score(tmp_path, checkpoint, **cases):
+    atomic_save_npz(tmp_path / "cases.npz", **cases)
+    out = evaluate.main(["score", "--checkpoint", checkpoint, "--cases", str(tmp_path / "cases.npz"),
+                         "--out", str(tmp_path / "s.npz")])
+    assert np.array_equal(np.load(tmp_path / "s.npz")["plausibility"], out["plausibility"])
+    return out["plausibility"]
+
+
+def test_score_of_a_hand_built_locoval_is_the_hand_computed_number(tmp_path):
+    """evaluate.py score with a linear LocoVal (no hidden layer) whose logit is
+    (x_12 - 0.8) / 2 + 0.5 v_x - 1, x_12 the last waypoint's forward displacement and v_x the forward
+    root velocity, both in the humanoid's start frame (heading: v_root0 when faster than 0.1 m/s,
+    else the path's first step over 5 cm, else +x)."""
+    model = LocoVal("traj_vel", ())
+    assert len(model.net) == 1 and model.net[0].weight.shape == (1, 26)
+    with torch.no_grad():
+        model.net[0].weight.zero_()
+        model.net[0].weight[0, 22] = 1.0                     # features 0..23: tau_f[1:] - tau_f[0], x y
+        model.net[0].weight[0, 24] = 0.5                     # features 24, 25: v_root0
+        model.net[0].bias.fill_(-1.0)
+        model.mean[22], model.std[22] = 0.8, 2.0
+    checkpoint = _save_locoval(tmp_path / "lv.pt", model, ())
+    t = np.arange(13)[:, None] * 0.4                         # s
+    traj = np.stack([[3.0, -1.0] + t * [1.0, 0.0],           # 1 m/s along +x            logit 1.5
+                     t * [0.0, 1.0],                          # 1 m/s along +y (turned)   logit 1.5
+                     t * [0.5, 0.0],                          # 0.5 m/s along +x          logit 0.05
+                     np.full((13, 2), 2.0),                   # standing: heading +x      logit -1.4
+                     t * [1.0, 0.0]])                         # +x, but v_root0 along +y: logit -0.9
+    vel = np.array([[1.0, 0.0], [0.0, 1.0], [0.5, 0.0], [0.0, 0.0], [0.0, 1.0]])
+    sigmoid = lambda z: 1 / (1 + math.exp(-z))                # noqa: E731
+    expected = [sigmoid((4.8 - 0.8) / 2 + 0.5 - 1), sigmoid((4.8 - 0.8) / 2 + 0.5 - 1),
+                sigmoid((2.4 - 0.8) / 2 + 0.25 - 1), sigmoid((0 - 0.8) / 2 + 0 - 1),
+                sigmoid((0 - 0.8) / 2 + 0.5 - 1)]              # case 4: path turned to -y, v to +x
+    assert expected[0] == pytest.approx(0.8175744762) and expected[3] == pytest.approx(0.1978161114)
+    assert _score(tmp_path, checkpoint, trajectory=traj, velocity=vel) == pytest.approx(expected, abs=1e-6)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_score_is_the_locoval_called_on_the_case(tmp_path, variant):
+    """evaluate.py score of each case equals sigmoid(net((features - mean) / std)) by hand, on the
+    inputs its variant takes (a pose-less variant ignores the file's pose, traj its velocity)."""
+    torch.manual_seed(0)
+    model = LocoVal(variant, (8,))
+    with torch.no_grad():                                    # a normaliser that is not the identity
+        model.mean.uniform_(-0.5, 0.5)
+        model.std.uniform_(0.5, 2.0)
+    checkpoint = _save_locoval(tmp_path / "lv.pt", model, (8,))
+    tau, v, j0 = _inputs(7, seed=3)
+    got = _score(tmp_path, checkpoint, trajectory=tau.double().numpy(), velocity=v.numpy(), pose=j0.numpy())
+    from common.locoval import canonicalise
+    feats = canonicalise(tau, None if variant == "traj" else v, j0 if variant == "traj_vel_pose" else None)
+    with torch.no_grad():
+        by_hand = torch.sigmoid(model.net((feats - model.mean) / model.std)[:, 0]).numpy()
+        direct = load_locoval(checkpoint, variant)(tau, v, j0).numpy()
+    assert got.shape == (7,) and np.allclose(got, by_hand, rtol=0, atol=1e-6)
+    assert np.allclose(got, direct, rtol=0, atol=1e-6)
+    assert got.std() > 1e-3                                  # the cases score differently
 
 
 def test_jagged_paths_keep_the_start_and_are_rougher():

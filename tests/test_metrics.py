@@ -1,5 +1,5 @@
 """Every metric of evaluate.py against hand-computed cases; the LocoVal filter's fallback and
-counting; bad prediction files."""
+counting; bad prediction files; the real-data rule of tests/conftest.py (fail under CI, skip elsewhere)."""
 import json
 import os
 
@@ -8,6 +8,7 @@ import pytest
 import torch
 
 import evaluate
+from common import metrics
 from common.io import DataError, atomic_save_npz
 from common.locoval import LocoVal
 
@@ -21,33 +22,43 @@ def _case():
 
 def test_displacement_and_trajectory_metrics():
     pred, gt = _case()
-    ade, fde, err = evaluate.displacement(pred, gt)
+    ade, fde, err = metrics.displacement(pred, gt)
     assert np.allclose(ade, [[1.0, 1.5]]) and np.allclose(fde, [[1.0, 3.0]])
-    m = evaluate.trajectory_metrics(pred, gt)
+    m = metrics.trajectory_metrics(pred, gt)
     assert m == pytest.approx({"ADE": 1.25, "FDE": 2.0, "minADE": 1.0, "minFDE": 1.0})
-    m = evaluate.trajectory_metrics(pred, gt, keep=np.array([[False, True]]))
+    m = metrics.trajectory_metrics(pred, gt, keep=np.array([[False, True]]))
     assert m == pytest.approx({"ADE": 1.5, "FDE": 3.0, "minADE": 1.5, "minFDE": 3.0})
     assert np.allclose(err.mean((0, 1)), [0.5, 2.0])               # per-step error
 
 
 def test_motion_primitives():
     line = np.stack([np.arange(5) * 0.4, np.zeros(5)], -1)         # 1 m/s at 2.5 fps
-    p = evaluate.motion_primitives(line, 2.5)
+    p = metrics.motion_primitives(line, 2.5)
     assert np.allclose(p["speed"], 1.0) and np.allclose(p["acceleration"], 0) and np.allclose(p["heading_rate"], 0)
     # heading 170 deg then -170 deg: a change of +20 deg, not -340 deg
     a, b = np.deg2rad(170), np.deg2rad(-170)
     turn = np.array([[0, 0], [np.cos(a), np.sin(a)], [np.cos(a) + np.cos(b), np.sin(a) + np.sin(b)]])
-    assert np.allclose(evaluate.motion_primitives(turn, 2.5)["heading_rate"], np.deg2rad(20) * 2.5)
+    assert np.allclose(metrics.motion_primitives(turn, 2.5)["heading_rate"], np.deg2rad(20) * 2.5)
     speedup = np.stack([np.array([0.0, 0.4, 1.2]), np.zeros(3)], -1)   # 1 then 2 m/s
-    assert np.allclose(evaluate.motion_primitives(speedup, 2.5)["acceleration"], 2.5)
+    assert np.allclose(metrics.motion_primitives(speedup, 2.5)["acceleration"], 2.5)
+
+    # a standing person's jitter (1 cm steps = 0.025 m/s) has no heading: no heading rate next to a still step
+    rng = np.random.default_rng(0)
+    jitter = np.cumsum(rng.normal(0, 0.01, (6, 2)), 0)
+    walk_stop_walk = np.array([[0, 0], [0.4, 0], [0.8, 0], [0.81, 0], [0.81, 0.4], [0.81, 0.8]])
+    assert np.isnan(metrics.motion_primitives(jitter, 2.5)["heading_rate"]).all()
+    hr = metrics.motion_primitives(walk_stop_walk, 2.5)["heading_rate"]          # steps 1, 1, 0.025, 1, 1 m/s
+    assert np.allclose(hr[[0, 3]], 0) and np.isnan(hr[[1, 2]]).all()
+    # the chi-square leaves them out: a jittering stander's heading rates cannot spike it
+    assert metrics.chi_square(np.r_[hr, np.nan], np.zeros(2), metrics.PRIMITIVE_BINS["heading_rate"]) == 0.0
 
 
 def test_chi_square():
     bins = np.array([0.0, 1.0, 2.0])
-    assert evaluate.chi_square(np.array([0.5, 1.5]), np.array([1.5, 0.5]), bins) == 0.0
-    assert evaluate.chi_square(np.array([0.5]), np.array([1.5]), bins) == pytest.approx(1.0)
+    assert metrics.chi_square(np.array([0.5, 1.5]), np.array([1.5, 0.5]), bins) == 0.0
+    assert metrics.chi_square(np.array([0.5]), np.array([1.5]), bins) == pytest.approx(1.0)
     # p = (0.5, 0.5), q = (1, 0): 0.5 * (0.25 / 1.5 + 0.25 / 0.5) = 1/3
-    assert evaluate.chi_square(np.array([0.5, 1.5]), np.array([0.5, 0.2]), bins) == pytest.approx(1 / 3)
+    assert metrics.chi_square(np.array([0.5, 1.5]), np.array([0.5, 0.2]), bins) == pytest.approx(1 / 3)
 
 
 def test_filter_fallback_and_counting():
@@ -55,9 +66,9 @@ def test_filter_fallback_and_counting():
     pred[:, 0] += 1.0; pred[:, 1] += 2.0; pred[:, 2] += 3.0        # head errors sqrt(2) * (1, 2, 3)
     scores = np.array([[0.9, 0.2, 0.8],                            # keeps heads 0 and 2
                        [0.1, 0.3, 0.2]])                           # none passes: fallback head 1
-    keep, fallback = evaluate.locoval_filter(scores, 0.75)
+    keep, fallback = metrics.locoval_filter(scores, 0.75)
     assert keep.tolist() == [[True, False, True], [False, True, False]] and fallback.tolist() == [False, True]
-    r = evaluate.filter_report(pred, gt, scores, 0.75)
+    r = metrics.filter_report(pred, gt, scores, 0.75)
     s2 = np.sqrt(2)
     assert r["ADE"] == pytest.approx(((1 + 3) / 2 * s2 + 2 * s2) / 2)
     assert r["minADE"] == pytest.approx((1 * s2 + 2 * s2) / 2)
@@ -66,7 +77,7 @@ def test_filter_fallback_and_counting():
 
 
 def test_binned_ade_counts():
-    b = evaluate.binned_ade(np.array([[0.05, 0.95, 0.97]]), np.array([[1.0, 2.0, 4.0]]))
+    b = metrics.binned_ade(np.array([[0.05, 0.95, 0.97]]), np.array([[1.0, 2.0, 4.0]]))
     assert b[0] == {"bin": "0.0-0.1", "count": 1, "ADE": 1.0}
     assert b[-1]["count"] == 2 and b[-1]["ADE"] == 3.0 and sum(x["count"] for x in b) == 3
 
@@ -144,3 +155,26 @@ def test_bad_predictions(tmp_path, case, msg):
     with pytest.raises(DataError, match=msg) as e:
         evaluate.main(["metrics", "--predictions", str(path), "--out", str(tmp_path / "m.json")])
     assert "p.npz" in str(e.value)
+
+
+@pytest.mark.parametrize("ci", ["true", "TRUE", "1", None, "false", ""])
+def test_missing_real_data_fails_under_ci_and_skips_elsewhere(tmp_path, monkeypatch, ci):
+    """tests/conftest.py shared(): a missing ../shared/data path fails the test under CI=true, and
+    skips it with its message elsewhere; a present path is returned either way."""
+    import conftest
+    monkeypatch.setattr(conftest, "SHARED", str(tmp_path))
+    if ci is None:
+        monkeypatch.delenv("CI", raising=False)
+    else:
+        monkeypatch.setenv("CI", ci)
+    missing = os.path.join(str(tmp_path), "eth_ucy", "zara1")
+    if ci in ("true", "TRUE", "1"):
+        with pytest.raises(pytest.fail.Exception, match="real data not found at .*zara1.*CI=true") as e:
+            conftest.shared("eth_ucy", "zara1")
+        assert missing in str(e.value)
+    else:
+        with pytest.raises(pytest.skip.Exception, match="real data not found at .*zara1.*skipped") as e:
+            conftest.shared("eth_ucy", "zara1")
+        assert missing in str(e.value)
+    (tmp_path / "eth_ucy" / "zara1").mkdir(parents=True)
+    assert conftest.shared("eth_ucy", "zara1") == missing

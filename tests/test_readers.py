@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import convert_poses
+from common import cases
 from common.io import DataError
 from common.readers import (deepmimic_fk, load_deepmimic_frames, read_bvh, read_eth_ucy,
                             read_jta_json, read_ndjson, read_source, shipped_motion)
@@ -38,17 +39,16 @@ def test_eth_ucy_fixture(tmp_path):
 
 
 def test_eth_ucy_cases_read_a_file_shared_by_two_scene_folders_once(tmp_path):
-    import evaluate
     walk = "".join(f"{10 * k}\t1\t{0.5 * k}\t1.0\n" for k in range(25))
     for scene, own in (("a", "x_val.txt"), ("b", "y_val.txt")):   # leave-one-out val folders
         (tmp_path / scene / "val").mkdir(parents=True)
         (tmp_path / scene / "val" / own).write_text(walk)
         (tmp_path / scene / "val" / "z_val.txt").write_text(walk.replace("\t1.0", "\t3.0"))
-    cfg = evaluate.CasesConfig(source="eth_ucy", data=str(tmp_path), scenes=("a", "b"), split="val",
+    cfg = cases.CasesConfig(source="eth_ucy", data=str(tmp_path), scenes=("a", "b"), split="val",
                                max_per_scene=0)
-    cases = evaluate.build_cases(cfg)
-    assert sorted(set(cases["scene"])) == ["x_val", "y_val", "z_val"]
-    assert len(cases["scene"]) == 3 * (25 - 20 + 1)             # z_val's windows once, not twice
+    out = cases.build_cases(cfg)
+    assert sorted(set(out["scene"])) == ["x_val", "y_val", "z_val"]
+    assert len(out["scene"]) == 3 * (25 - 20 + 1)             # z_val's windows once, not twice
 
 
 @pytest.mark.parametrize("text,msg", [("0 1 2\n10 1 2\n", "4 columns"), ("", "empty"),

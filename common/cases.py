@@ -1,0 +1,109 @@
+"""Case files: the paths a humanoid is asked to follow (evaluate.py cases / locomotion / score,
+train_locoval.py).
+
+Case file (npz): `trajectory` (N, 13, 2) future root positions at 2.5 fps over 4.8 s, point 0 =
+the current position, metres, any world yaw; optional `velocity` (N, 2) root velocity at t = 0
+[m/s]; optional `pose` (N, 24, 3) SMPL-24 joints relative to the pelvis, z up; optional `scene` (N,).
+Built from the trajectory generator (speed / turn ranges, x `scale` for impossible paths), from
+ETH/UCY or any tracks' windows (the 4.8 s future after each observed window), or from a
+predictor's heads (a predictions file, common/metrics.py).
+"""
+import dataclasses
+import os
+
+import numpy as np
+import torch
+
+from common.io import DataError, read_npz
+from common.trajectories import FPS, POINTS, GeneratorConfig, generate, heading_change, mean_speed
+
+ETH_UCY_OBS = 8           # observed frames of an ETH/UCY window (the standard 8 + 12 protocol) ...
+TRACKS_OBS = 9            # ... and of a tracks / poses file's window (the demo's 9 + 12)
+FUTURE = POINTS - 1       # predicted frames: 12 at 2.5 fps = 4.8 s
+
+
+def check_cases(data, path):
+    t = data.get("trajectory")
+    if t is None:
+        raise DataError(f"{path}: missing key 'trajectory'; found {sorted(data)}")
+    if t.ndim != 3 or t.shape[1:] != (POINTS, 2) or len(t) == 0:
+        raise DataError(f"{path}: 'trajectory' has shape {t.shape}, expected (N, {POINTS}, 2)")
+    shapes = {"velocity": (len(t), 2), "pose": (len(t), 24, 3)}
+    for k, shape in shapes.items():
+        if k in data and data[k].shape != shape:
+            raise DataError(f"{path}: '{k}' has shape {data[k].shape}, expected {shape}")
+    for k in ("trajectory", *shapes):
+        if k in data and not np.isfinite(data[k]).all():
+            raise DataError(f"{path}: '{k}' holds NaN or inf")
+    return data
+
+@dataclasses.dataclass
+class CasesConfig:
+    source: str = "generator"        # where the paths come from: generator | eth_ucy | tracks | predictions
+    data: str = ""                   # eth_ucy root folder, a tracks/poses .npz, or a predictions .npz
+    scenes: tuple = ("hotel", "univ", "zara1", "zara2")  # eth_ucy: leave-one-out folders read (eth: README)
+    split: str = "test"              # eth_ucy / tracks: the split whose windows become cases
+    max_per_scene: int = 500         # random subset of each scene's windows (0 = all)
+    n: int = 200                     # generator cases; predictions: random heads (0 = all)
+    speed_min: float = 0.3           # generator: slowest accepted mean speed [m/s] ...
+    speed_max: float = 2.0           # ... and fastest [m/s]
+    max_turn_deg: float = 90.0       # generator: accepted heading change over 4.8 s
+    scale: float = 1.0               # multiply every displacement (4 = four times faster)
+    out: str = "out/cases.npz"       # the case file written
+    seed: int = 0                    # random seed (generated paths, subsets)
+
+def build_cases(cfg):
+    rng = np.random.default_rng(cfg.seed)
+    if cfg.source == "generator":
+        gen = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=0.0)
+        trajs = []
+        while len(trajs) < cfg.n:
+            t = generate(rng, gen)
+            if (cfg.speed_min <= mean_speed(t) <= cfg.speed_max
+                    and np.rad2deg(heading_change(t)) <= cfg.max_turn_deg):
+                trajs.append(t)
+        traj = np.array(trajs)
+        vel = (traj[:, 1] - traj[:, 0]) * FPS
+        out = {"trajectory": traj, "velocity": vel}
+    elif cfg.source in ("eth_ucy", "tracks"):
+        from common.readers import read_eth_ucy, read_source
+        from common.windows import build_windows
+        parts = []
+        if cfg.source == "eth_ucy":
+            seen = set()     # train / val folders of the leave-one-out splits repeat the other scenes' files
+            for scene in cfg.scenes:
+                folder = os.path.join(cfg.data, scene, cfg.split)
+                w = build_windows(read_eth_ucy(folder, cfg.split), ETH_UCY_OBS, FUTURE, FPS, path=folder)
+                keep = np.flatnonzero(~np.isin(w["scene"], list(seen)))
+                seen.update(np.unique(w["scene"]).tolist())
+                if cfg.max_per_scene and len(keep) > cfg.max_per_scene:
+                    keep = np.sort(rng.choice(keep, cfg.max_per_scene, replace=False))
+                parts.append({k: w[k][keep] for k in ("obs", "pred", "scene")})
+        else:
+            w = build_windows(read_source(cfg.data), TRACKS_OBS, FUTURE, FPS, split=cfg.split, path=cfg.data)
+            parts.append({k: w[k] for k in ("obs", "pred", "scene", "obs_pose", "obs_pose_valid") if k in w})
+        cat = {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
+        traj = np.concatenate([cat["obs"][:, -1:], cat["pred"]], 1).astype(np.float64)
+        out = {"trajectory": traj, "velocity": (cat["obs"][:, -1] - cat["obs"][:, -2]) * FPS,
+               "scene": cat["scene"]}
+        if "obs_pose" in cat and cat["obs_pose_valid"][:, -1].all():
+            out["pose"] = cat["obs_pose"][:, -1]
+    elif cfg.source == "predictions":        # a predictor's heads as cases (hard negatives, train_locoval)
+        from common.locoval import inputs_from_predictions
+        from common.metrics import check_predictions
+        d = check_predictions(read_npz(cfg.data), cfg.data)
+        t = lambda k: torch.as_tensor(d[k], dtype=torch.float32) if k in d else None
+        tau, vel, j0 = inputs_from_predictions(t("obs"), t("pred"), float(d["fps"]), t("obs_pose"))
+        out = {"trajectory": tau.flatten(0, 1).numpy().astype(np.float64), "velocity": vel.flatten(0, 1).numpy()}
+        keep = np.arange(len(out["trajectory"]))
+        if j0 is not None:
+            out["pose"] = j0.flatten(0, 1).numpy()
+            keep = keep[np.abs(out["pose"]).sum((1, 2)) > 0]        # heads of samples with a last pose
+        if cfg.n and len(keep) > cfg.n:
+            keep = np.sort(rng.choice(keep, cfg.n, replace=False))
+        out = {k: v[keep] for k, v in out.items()}
+    else:
+        raise DataError(f"unknown case source '{cfg.source}' (generator, eth_ucy, tracks, predictions)")
+    out["trajectory"] = out["trajectory"][:, :1] + cfg.scale * (out["trajectory"] - out["trajectory"][:, :1])
+    out["velocity"] = cfg.scale * out["velocity"]
+    return check_cases(out, cfg.out)
