@@ -7,6 +7,8 @@
                                                      z3d, occluded, self_occluded], camera frame
     BVH (CMU skeleton)           read_bvh            units detected (CMU units, inches, cm, m)
     DeepMimic motion clips       read_deepmimic_clip the clips shipped in pybullet_data
+    Stanford Drone Dataset       read_sdd            annotations/<scene>/<videoN>/annotations.txt pixel
+                                                     boxes x a per-video metres-per-pixel scale file
     tracks .npz                  common.schema.load
 
 All outputs are z-up metres. `read_source` picks the reader from the file name.
@@ -444,10 +446,236 @@ def read_deepmimic_clip(path, split=None):
                        split or "train", 1.0 / frames[0, 0], "deepmimic", world, path=path)
 
 
+# ---------------------------------------------------------------- Stanford Drone Dataset
+SDD_FPS = 30.0
+SDD_COLUMNS = 'track_id xmin ymin xmax ymax frame lost occluded generated "label"'
+SDD_SCALE_FILES = ("estimated_scales.yaml", "estimated_scales.yml", "estimated_scales.json",
+                   "scales.yaml", "scales.yml", "scales.json", "scales.txt")
+
+
+def read_sdd_scales(path):
+    """A metres-per-pixel scale file -> {(scene, video): scale}. YAML or JSON: scene -> video ->
+    scale, the scale a number or a mapping with a 'scale' key (as OpenTraj's estimated_scales.yaml:
+    `bookstore: {video0: {scale: 0.0385, certainty: 1.0}}`); .txt: 'scene video scale' lines,
+    '#' comments. `path` may also be such a mapping already (errors then name '<scales>')."""
+    if isinstance(path, dict):
+        data, path = path, "<scales>"
+    elif str(path).lower().endswith(".txt"):
+        data = {}
+        try:
+            with open(path) as f:
+                for n, line in enumerate(f, 1):
+                    parts = line.split("#", 1)[0].split()
+                    if not parts:
+                        continue
+                    if len(parts) != 3:
+                        raise DataError(f"{path}:{n}: expected 'scene video scale', found {len(parts)} fields")
+                    data.setdefault(parts[0], {})[parts[1]] = parts[2]
+        except FileNotFoundError:
+            raise DataError(f"{path}: scale file not found") from None
+    else:
+        import yaml
+        try:
+            with open(path) as f:
+                data = yaml.safe_load(f)
+        except FileNotFoundError:
+            raise DataError(f"{path}: scale file not found") from None
+        except yaml.YAMLError as e:
+            raise DataError(f"{path}: not a YAML / JSON scale file ({e})") from None
+    if not data:
+        raise DataError(f"{path}: empty scale file")
+    if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
+        raise DataError(f"{path}: expected a mapping scene -> video -> scale (metres per pixel)")
+    out = {}
+    for scene, videos in data.items():
+        for video, v in videos.items():
+            value = v.get("scale") if isinstance(v, dict) else v
+            try:
+                scale = float(value)
+            except (TypeError, ValueError):
+                scale = float("nan")
+            if isinstance(value, bool) or not (np.isfinite(scale) and scale > 0):
+                raise DataError(f"{path}: scale of {scene}/{video} is {value!r}: expected a positive "
+                                f"number of metres per pixel")
+            out[(str(scene), str(video))] = scale
+    return out
+
+
+def _sdd_parse(path):
+    """Line by line: (numbers (R, 9), labels (R,), line numbers (R,)); errors name the line."""
+    nums, labels, lines = [], [], []
+    try:
+        with open(path) as f:
+            for n, line in enumerate(f, 1):
+                parts = line.split(None, 9)
+                if not parts:
+                    continue
+                if len(parts) != 10:
+                    raise DataError(f"{path}:{n}: expected 10 columns {SDD_COLUMNS}, found {len(parts)}")
+                nums.append(parts[:9])
+                labels.append(parts[9].strip().strip('"'))
+                lines.append(n)
+    except UnicodeDecodeError as e:
+        raise DataError(f"{path}: not a text file ({e})") from None
+    if not nums:
+        raise DataError(f"{path}: empty file")
+    for n, row in zip(lines, nums):
+        try:
+            [float(v) for v in row]
+        except ValueError as e:
+            raise DataError(f"{path}:{n}: not a number ({e}); expected {SDD_COLUMNS}") from None
+    return np.array(nums, dtype=np.float64), np.asarray(labels, str), np.asarray(lines)
+
+
+def _sdd_rows(path):
+    """One annotations.txt -> (numbers (R, 9) float64, labels (R,) str). A fast numpy read, and
+    the line-by-line one (_sdd_parse) when that fails or a row is bad, to name the line."""
+    lines = None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")          # an empty file is reported below
+            rows = np.loadtxt(path, usecols=range(9), dtype=np.float64, ndmin=2, comments=None,
+                              quotechar='"')
+            labels = np.loadtxt(path, usecols=9, dtype=str, ndmin=1, comments=None, quotechar='"')
+        if len(rows) != len(labels):
+            raise ValueError("row count")
+    except (ValueError, UnicodeDecodeError):
+        rows, labels, lines = _sdd_parse(path)
+    if rows.size == 0:
+        raise DataError(f"{path}: empty file")
+    ints = rows[:, [0, 5, 6, 7, 8]]
+    for bad, problem in ((~np.isfinite(rows).all(1), "NaN or inf values"),
+                         ((ints != np.round(ints)).any(1) | ~np.isin(rows[:, 6:9], (0, 1)).all(1),
+                          f"track_id and frame must be integers, lost, occluded and generated 0 or 1 "
+                          f"({SDD_COLUMNS})")):
+        if bad.any():
+            lines = _sdd_parse(path)[2] if lines is None else lines
+            raise DataError(f"{path}:{lines[bad][0]}: {problem}")
+    return rows, labels
+
+
+def _sdd_splits(splits):
+    """{name: split} from a mapping '<scene>_<video>' (or '<scene>') -> split, or split -> [names],
+    or a YAML / JSON file of either."""
+    src = "<splits>"
+    if not isinstance(splits, dict):
+        import yaml
+        src = str(splits)
+        try:
+            with open(splits) as f:
+                splits = yaml.safe_load(f)
+        except FileNotFoundError:
+            raise DataError(f"{src}: split file not found") from None
+        except yaml.YAMLError as e:
+            raise DataError(f"{src}: not a YAML / JSON split file ({e})") from None
+    if not isinstance(splits, dict):
+        raise DataError(f"{src}: expected a mapping '<scene>_<video>' -> split, or split -> [names]")
+    if splits and all(k in SPLITS and isinstance(v, (list, tuple)) for k, v in splits.items()):
+        splits = {str(name): k for k, names in splits.items() for name in names}
+    bad = {k: v for k, v in splits.items() if v not in SPLITS}
+    if bad:
+        raise DataError(f"{src}: splits must be one of {SPLITS}; got {bad}")
+    return {str(k): v for k, v in splits.items()}
+
+
+def _sdd_files(path):
+    if os.path.isfile(path):
+        return [path]
+    return sorted(os.path.join(d, f) for d, _, fs in os.walk(path) for f in fs if f == "annotations.txt")
+
+
+def _sdd_find_scales(ann_path):
+    """The first SDD_SCALE_FILES file in the video, scene, annotations or dataset-root folder."""
+    folder = os.path.dirname(os.path.abspath(ann_path))
+    for _ in range(4):
+        for name in SDD_SCALE_FILES:
+            if os.path.isfile(os.path.join(folder, name)):
+                return os.path.join(folder, name)
+        folder = os.path.dirname(folder)
+    return None
+
+
+def is_sdd(path):
+    """An annotations.txt, or a folder with one at SDD depths (video, scene, root, root/annotations)."""
+    if os.path.isfile(path):
+        return os.path.basename(path) == "annotations.txt"
+    import glob
+    return any(glob.glob(os.path.join(glob.escape(path), *(["*"] * k), "annotations.txt"))
+               for k in range(3)) or bool(
+        glob.glob(os.path.join(glob.escape(path), "annotations", "*", "*", "annotations.txt")))
+
+
+def read_sdd(path, scales=None, split="train", splits=None, fps=2.5, labels=("Pedestrian",)):
+    """Stanford Drone Dataset (Robicquet et al., ECCV 2016): `annotations/<scene>/<videoN>/annotations.txt`
+    files, one row per box `track_id xmin ymin xmax ymax frame lost occluded generated "label"`, in
+    pixels at 30 fps. `path`: one annotations.txt, or any folder above them (searched recursively).
+
+    Rows with lost = 1 (outside the view) are dropped; only `labels` are kept (default pedestrians;
+    None keeps every class: Biker, Skater, Cart, Car, Bus). root = box centre (pixels) x the video's
+    metres-per-pixel scale, axes as the image's (x right, y down: a mirror of a z-up frame, as the
+    SDD benchmarks use it). `scales`: a scale file (read_sdd_scales) or mapping; default the first
+    of SDD_SCALE_FILES found in the video folder or up to three folders above it. `fps`: keep every
+    (30 / fps)-th frame of the video (frame % step == 0, so people share frames), frame = frame //
+    step; None keeps 30 fps. Scene '<scene>_<videoN>'; split from `splits` (read by _sdd_splits;
+    '<scene>_<videoN>' before '<scene>'), else `split`. Person ids: the track ids, unique per video,
+    renumbered to stay unique across videos."""
+    if not os.path.exists(path):
+        raise DataError(f"{path}: file or folder not found")
+    files = _sdd_files(path)
+    if not files:
+        raise DataError(f"{path}: no annotations.txt files found (SDD layout "
+                        f"annotations/<scene>/<videoN>/annotations.txt)")
+    step = 1
+    if fps is not None:
+        ratio = SDD_FPS / fps if fps > 0 else 0.0
+        if ratio < 1 or abs(ratio - round(ratio)) > 1e-6:
+            raise DataError(f"{path}: fps {fps} is not 30 fps divided by a whole number (30, 15, 10, ..., 2.5)")
+        step = int(round(ratio))
+    split_of = _sdd_splits(splits) if splits is not None else {}
+    if split not in SPLITS:
+        raise DataError(f"{path}: split '{split}' is not one of {SPLITS}")
+    keep = None if labels is None else {str(l).lower() for l in
+                                        ([labels] if isinstance(labels, str) else labels)}
+    scale_cache, parts = {}, []
+    for fpath in files:
+        video = os.path.basename(os.path.dirname(os.path.abspath(fpath)))
+        scene = os.path.basename(os.path.dirname(os.path.dirname(os.path.abspath(fpath))))
+        src = scales if scales is not None else _sdd_find_scales(fpath)
+        if src is None:
+            raise DataError(f"{fpath}: no scale file ({' / '.join(SDD_SCALE_FILES[:1])} ...) in its "
+                            f"folder or the three above it; pass scales=")
+        key = id(src) if isinstance(src, dict) else os.path.abspath(src)
+        if key not in scale_cache:
+            scale_cache[key] = (read_sdd_scales(src), "<scales>" if isinstance(src, dict) else src)
+        table, src_name = scale_cache[key]
+        if (scene, video) not in table:
+            known = sorted({s for s, _ in table})
+            raise DataError(f"{src_name}: no scale for scene '{scene}' video '{video}' (needed by "
+                            f"{fpath}); scenes in the file: {known}")
+        rows, row_labels = _sdd_rows(fpath)
+        ok = rows[:, 6] == 0
+        if keep is not None:
+            ok &= np.isin(np.char.lower(row_labels.astype(str)), sorted(keep))
+        ok &= rows[:, 5] % step == 0
+        rows = rows[ok]
+        name = f"{scene}_{video}"
+        if len(rows) == 0:
+            warnings.warn(f"{fpath}: no rows in view with labels {labels} at {SDD_FPS / step:g} fps; skipped")
+            continue
+        centre = 0.5 * (rows[:, 1:3] + rows[:, 3:5]) * table[(scene, video)]
+        parts.append(make_tracks(rows[:, 0], rows[:, 5].astype(np.int64) // step, centre, name,
+                                 split_of.get(name, split_of.get(scene, split)), SDD_FPS / step,
+                                 path=fpath))
+    if not parts:
+        where = files[0] if len(files) == 1 else path
+        raise DataError(f"{where}: no rows in view with labels {labels} in {len(files)} annotations file(s)")
+    return concat_tracks(parts, path)
+
+
 # ---------------------------------------------------------------- dispatch
 def read_source(path, fmt="auto", split=None):
     """Read any supported source into tracks. fmt: auto | tracks | eth_ucy | trajnet | jta_ndjson
-    | jrdb_ndjson | jta_json | bvh | amass | deepmimic."""
+    | jrdb_ndjson | jta_json | bvh | amass | deepmimic | sdd."""
     if not os.path.exists(path):
         raise DataError(f"{path}: file or folder not found")
     if fmt == "auto":
@@ -457,6 +685,8 @@ def read_source(path, fmt="auto", split=None):
             fmt = "amass"
         if fmt is None and os.path.isdir(path) and any(f.lower().endswith(".bvh") for f in os.listdir(path)):
             fmt = "bvh"
+        if fmt is None and (os.path.isdir(path) or ext == ".txt") and is_sdd(path):
+            fmt = "sdd"
         if fmt is None and (os.path.isdir(path) or ext == ".txt"):
             with open(path if os.path.isfile(path) else os.devnull) as f:
                 fmt = "deepmimic" if f.read(64).lstrip().startswith("{") else "eth_ucy"
@@ -472,6 +702,7 @@ def read_source(path, fmt="auto", split=None):
         "bvh": lambda: read_bvh_folder(path, split) if os.path.isdir(path) else read_bvh(path, split),
         "amass": lambda: read_amass(path, split),
         "deepmimic": lambda: read_deepmimic_clip(path, split),
+        "sdd": lambda: read_sdd(path, split=split or "train"),
     }
     if fmt not in readers:
         raise DataError(f"{path}: unknown input format '{fmt}'; known: {sorted(readers)}")

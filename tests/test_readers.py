@@ -1,3 +1,4 @@
+import contextlib
 import os
 
 import numpy as np
@@ -7,8 +8,9 @@ import convert_poses
 from common import cases
 from common.io import DataError
 from common.readers import (deepmimic_fk, load_deepmimic_frames, read_bvh, read_eth_ucy,
-                            read_jta_json, read_ndjson, read_source, shipped_motion)
-from common.schema import load
+                            read_jta_json, read_ndjson, read_sdd, read_sdd_scales, read_source,
+                            shipped_motion)
+from common.schema import check, load
 from common.skeletons import DEEPMIMIC_MOTION_DOFS, LAYOUTS
 from common.windows import build_windows
 from conftest import shared
@@ -266,3 +268,141 @@ def test_read_source_dispatch(tmp_path):
     (tmp_path / "x.weird").write_text("1")
     with pytest.raises(DataError, match="unknown input format"):
         read_source(str(tmp_path / "x.weird"))
+
+
+# ---------------------------------------------------------------- Stanford Drone Dataset
+SDD_SCALES = "gates:\n  video0:\n    scale: 0.04\n    certainty: 1.0\n  video1:\n    scale: 0.05\n    certainty: 0.0\n"
+
+
+def sdd_box(track, x, y, frame, label="Pedestrian", lost=0, w=20, h=30):
+    """An annotations.txt row whose box is centred on pixel (x, y)."""
+    return (f"{track} {x - w / 2:g} {y - h / 2:g} {x + w / 2:g} {y + h / 2:g} {frame} {lost} 0 "
+            f"{frame % 2} \"{label}\"\n")
+
+
+def write_sdd(root, scales=SDD_SCALES, frames=60):
+    """Two videos of 'gates' at 30 fps. video0: pedestrian 0 walks +x at 1 px/frame (lost at frame
+    24), pedestrian 1 walks +y at 1.5 px/frame, biker 2 rides -y at 4 px/frame; video1: pedestrian 0
+    (the same track id) walks -x at 2 px/frame."""
+    v0 = "".join(sdd_box(0, 100 + f, 200, f, lost=int(f == 24)) + sdd_box(1, 300, 50 + 1.5 * f, f)
+                 + sdd_box(2, 500, 900 - 4 * f, f, "Biker") for f in range(frames))
+    v1 = "".join(sdd_box(0, 800 - 2 * f, 400, f) for f in range(frames))
+    for video, text in (("video0", v0), ("video1", v1)):
+        (root / "annotations" / "gates" / video).mkdir(parents=True)
+        (root / "annotations" / "gates" / video / "annotations.txt").write_text(text)
+    if scales is not None:
+        (root / "estimated_scales.yaml").write_text(scales)
+    return root
+
+
+def test_sdd_fixture_metres_frames_and_filters(tmp_path):
+    root = write_sdd(tmp_path / "sdd")
+    t = read_sdd(str(root))
+    check(t, "tracks", "sdd")
+    assert float(t["fps"]) == 2.5 and str(t["joint_format"]) == "none"
+    assert set(t["scene"]) == {"gates_video0", "gates_video1"} and set(t["split"]) == {"train"}
+    # pedestrians only (no biker), one person per (video, track id) though both videos have id 0
+    persons = {(str(s), int(p)) for s, p in zip(t["scene"], t["person"])}
+    assert len(persons) == 3 and len(set(t["person"])) == 3
+    got = {}
+    for p in np.unique(t["person"]):
+        m = t["person"] == p
+        got[(str(t["scene"][m][0]), round(float(t["root"][m][0, 0]), 3))] = (t["frame"][m], t["root"][m])
+    # every 12th frame (0, 12, 24, 36, 48 -> 0..4); pedestrian 0 of video0 lost at frame 24
+    frames, root0 = got[("gates_video0", 4.0)]                    # (100 px) x 0.04 m/px
+    assert list(frames) == [0, 1, 3, 4]
+    assert np.allclose(root0, [[(100 + 12 * k) * 0.04, 200 * 0.04] for k in (0, 1, 3, 4)], atol=1e-5)
+    frames, root1 = got[("gates_video0", 12.0)]                   # (300 px) x 0.04 m/px
+    assert list(frames) == [0, 1, 2, 3, 4]
+    assert np.allclose(root1, [[300 * 0.04, (50 + 18 * k) * 0.04] for k in range(5)], atol=1e-5)
+    frames, root2 = got[("gates_video1", 40.0)]                   # (800 px) x 0.05 m/px
+    assert list(frames) == [0, 1, 2, 3, 4]
+    assert np.allclose(root2, [[(800 - 24 * k) * 0.05, 400 * 0.05] for k in range(5)], atol=1e-5)
+    # the known pixel speeds come back in m/s: px/frame x 30 fps x scale
+    speed = lambda r: np.linalg.norm(np.diff(r, axis=0), axis=-1) * 2.5
+    assert np.allclose(speed(root1), 1.5 * 30 * 0.04) and np.allclose(speed(root2), 2 * 30 * 0.05)
+
+
+def test_sdd_options(tmp_path):
+    root = write_sdd(tmp_path / "sdd")
+    full = read_sdd(str(root), fps=None)                          # 30 fps: every frame but the lost one
+    assert float(full["fps"]) == 30 and len(full["frame"]) == 3 * 60 - 1
+    assert list(np.unique(full["frame"])) == list(range(60))
+    every = read_sdd(str(root), labels=None)                      # + the biker
+    assert len(set(every["person"])) == 4
+    with pytest.warns(UserWarning, match="video1.*no rows in view"):   # video1 has no biker
+        bikers = read_sdd(str(root), labels=["biker"], fps=10)
+    assert len(set(bikers["person"])) == 1 and float(bikers["fps"]) == 10
+    assert np.allclose(np.linalg.norm(np.diff(bikers["root"], axis=0), axis=-1) * 10, 4 * 30 * 0.04)
+    t = read_sdd(str(root), splits={"gates_video1": "test"}, split="val")
+    assert {(str(s), str(p)) for s, p in zip(t["scene"], t["split"])} == {
+        ("gates_video0", "val"), ("gates_video1", "test")}
+    (tmp_path / "splits.yaml").write_text("train: [gates_video0]\ntest: [gates_video1]\n")
+    t = read_sdd(str(root), splits=str(tmp_path / "splits.yaml"))
+    assert set(t["split"][t["scene"] == "gates_video1"]) == {"test"}
+    # one video's file; the scale file found three folders up; a text and a JSON scale file
+    one = read_sdd(str(root / "annotations" / "gates" / "video1" / "annotations.txt"))
+    assert set(one["scene"]) == {"gates_video1"} and np.isclose(one["root"][0, 0], 40.0)
+    (tmp_path / "s.txt").write_text("# scene video m/px\ngates video0 0.1\ngates video1 0.1\n")
+    t = read_sdd(str(root), scales=str(tmp_path / "s.txt"))
+    assert np.isclose(t["root"][t["scene"] == "gates_video1"][0, 0], 80.0)
+    (tmp_path / "s.json").write_text('{"gates": {"video0": 0.02, "video1": {"scale": 0.02}}}')
+    assert read_sdd_scales(str(tmp_path / "s.json")) == {("gates", "video0"): 0.02, ("gates", "video1"): 0.02}
+    # read_source: auto-detected from the root, a scene folder and an annotations.txt
+    for p in (root, root / "annotations" / "gates", root / "annotations" / "gates" / "video0" / "annotations.txt"):
+        assert float(read_source(str(p))["fps"]) == 2.5
+    assert set(read_source(str(root), "sdd", split="test")["split"]) == {"test"}
+    (tmp_path / "eth").mkdir()                                    # an ETH/UCY folder stays ETH/UCY
+    (tmp_path / "eth" / "scene.txt").write_text("".join(f"{10 * k}\t1\t{0.5 * k}\t1.0\n" for k in range(5)))
+    assert set(read_source(str(tmp_path / "eth"))["scene"]) == {"scene"}
+
+
+@pytest.mark.parametrize("where,text,msg", [
+    ("ann", "", "empty file"),
+    ("ann", "0 1 2 3 4 5 0 0 0\n", "expected 10 columns"),
+    ("ann", '0 1 2 3 4 5 0 0 0 "Pedestrian"\n0 1 2 3 x 6 0 0 0 "Pedestrian"\n', ":2: not a number"),
+    ("ann", '0 1 2 3 4 5 0 0 0 "Pedestrian"\n0 1 nan 3 4 6 0 0 0 "Pedestrian"\n', ":2: NaN"),
+    ("ann", '0 1 2 3 4 5.5 0 0 0 "Pedestrian"\n', "integers"),
+    ("ann", '0 1 2 3 4 12 0 0 0 "Pedestrian"\n0 1 2 3 4 12 0 0 0 "Pedestrian"\n', "twice in one frame"),
+    ("ann", '0 1 2 3 4 12 1 0 0 "Pedestrian"\n1 1 2 3 4 12 0 0 0 "Biker"\n', "no rows in view"),
+    ("scales", "coupa:\n  video0: {scale: 0.027}\n", "no scale for scene 'gates' video 'video0'"),
+    ("scales", "gates:\n  video0: {scale: .nan}\n  video1: {scale: 0.05}\n", "scale of gates/video0"),
+    ("scales", "gates:\n  video0: -1\n  video1: 0.05\n", "positive number"),
+    ("scales", "", "empty scale file"),
+    ("scales", "gates: [1, 2]\n", "scene -> video -> scale"),
+    ("scales", "gates: {video0: [\n", "not a YAML"),
+])
+def test_sdd_bad_input(tmp_path, where, text, msg):
+    root = write_sdd(tmp_path / "sdd")
+    bad = root / ("estimated_scales.yaml" if where == "scales" else "annotations/gates/video0/annotations.txt")
+    bad.write_text(text)
+    with pytest.warns(UserWarning) if msg == "no rows in view" else contextlib.nullcontext():
+        with pytest.raises(DataError, match=msg) as e:
+            read_sdd(str(root / "annotations" / "gates" / "video0"))
+    assert str(bad) in str(e.value)
+
+
+def test_sdd_bad_setup(tmp_path):
+    root = write_sdd(tmp_path / "sdd", scales=None)
+    with pytest.raises(DataError, match="no scale file") as e:
+        read_sdd(str(root))
+    assert "annotations.txt" in str(e.value)
+    with pytest.raises(DataError, match="not 30 fps divided"):
+        read_sdd(str(root), scales={"gates": {"video0": 0.04, "video1": 0.05}}, fps=4)
+    (root / "annotations" / "nowhere").mkdir()
+    with pytest.raises(DataError, match="no annotations.txt"):
+        read_sdd(str(root / "annotations" / "nowhere"))
+    with pytest.raises(DataError, match="splits must be one of"):
+        read_sdd(str(root), scales={"gates": {"video0": 0.04, "video1": 0.05}}, splits={"gates": "dev"})
+
+
+def test_sdd_label_with_space_and_blank_lines(tmp_path):
+    video = tmp_path / "annotations" / "quad" / "video3"
+    video.mkdir(parents=True)
+    (video / "annotations.txt").write_text(
+        "\n" + sdd_box(5, 40, 60, 0, "Golf Cart") + "\n" + sdd_box(6, 10, 20, 0) + sdd_box(6, 10, 32, 12))
+    scales = {"quad": {"video3": {"scale": 0.5, "certainty": 1.0}}}
+    t = read_sdd(str(video / "annotations.txt"), scales=scales, labels=("golf cart",))
+    assert np.allclose(t["root"], [[20, 30]]) and set(t["scene"]) == {"quad_video3"}
+    t = read_sdd(str(video / "annotations.txt"), scales=scales)
+    assert list(t["frame"]) == [0, 1] and np.allclose(t["root"], [[5, 10], [5, 16]])
