@@ -7,6 +7,7 @@
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
 #   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error beside the K = 1 sweep,
 #                                 and which of the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
+#   bash run_tables.sh figures    the README's demo figures from the committed predictor (after run_all.sh)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
 #                                 leave-one-out split (alpha = 0); LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
@@ -83,6 +84,16 @@ humanoid() {   # the humanoid's table: the four test case files of checkpoints/R
         --out "$RESULTS/humanoid.md" --title "checkpoints/locomotion.pt, 4.8 s rollouts (success: no fall and mean error <= 0.3 m)"
 }
 
+figures() {   # the README's demo figures, from the committed K = 20 EmLoco predictor (evaluate.py metrics --figures)
+    need_demo_data
+    local d=out/tables/figures
+    $PY evaluate.py htp --checkpoint checkpoints/htp_demo_emloco.pt --out $d/demo_pred_emloco.npz
+    $PY evaluate.py metrics --predictions $d/demo_pred_emloco.npz --locoval checkpoints/locoval_traj_vel_pose.pt \
+        --lambdas "[0.4]" --figures $d/demo_emloco --figure-lambda 0.4 --out $d/demo_metrics_emloco.json
+    mkdir -p "$RESULTS/figures"
+    cp $d/demo_emloco/samples.png "$RESULTS/figures/demo_emloco_samples.png"
+}
+
 benchmarks() {   # each benchmark measures its settings side by side in one run
     need_demo_data
     { $PY benchmarks/bench_htp.py; echo; $PY benchmarks/bench_locoval.py; echo; $PY benchmarks/bench_locomotion.py; } \
@@ -106,7 +117,9 @@ demo() {
 
 demo_bound() {
     [ -f out/tables/demo_k1/table.json ] || { echo "run_tables: run bash run_tables.sh demo first"; exit 1; }
-    $PY demo/bayes_bound.py --sweep-dir out/tables/demo_k1 --out "$RESULTS/demo_bound.md"
+    mkdir -p "$RESULTS/figures"
+    $PY demo/bayes_bound.py --sweep-dir out/tables/demo_k1 --out "$RESULTS/demo_bound.md" \
+        --figure "$RESULTS/figures/demo_bound.png"
 }
 
 demo_small() {
@@ -234,6 +247,10 @@ eth_ucy_zero_shot() {
     local IFS=,
     $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out "$(results_dir)/eth_ucy_zero_shot$TAG.md" \
         --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal ($LOCOVALS); mean ± std over seeds ${SEEDS_TABLE:-$SEEDS}"
+    if [ -z "$TAG" ]; then     # the README's figure: ADE of the heads per LocoVal score bin, zara1 seed 0
+        mkdir -p "$RESULTS/figures"
+        cp out/tables/eth_ucy/zara1/seed0/figures/ade_by_score.png "$RESULTS/figures/eth_ucy_zara1_ade_by_score.png"
+    fi
 }
 
 eth_ucy_emloco() {
@@ -327,8 +344,9 @@ case "${1:-}" in
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
     eth_ucy_ensemble) eth_ucy_ensemble ;;
     cmu) cmu; readme ;;
+    figures) figures ;;
     benchmarks) benchmarks; readme ;;
-    all) humanoid; demo; demo_bound; eth_ucy_zero_shot; eth_ucy_emloco; cmu; benchmarks; readme ;;
+    all) humanoid; demo; demo_bound; figures; eth_ucy_zero_shot; eth_ucy_emloco; cmu; benchmarks; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {humanoid|demo|demo_bound|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {humanoid|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble}"; exit 2 ;;
 esac

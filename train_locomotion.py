@@ -2,7 +2,7 @@
 
 Reads   the DeepMimic walk policy shipped in pybullet_data (TensorFlow bundle, read in pure
         Python) for the warm start; the shipped mocap clips for initial states and style.
-Writes  <out> (out/locomotion.pt)           the policy + config (what evaluate.py loads), atomically,
+Writes  <out> (out/locomotion.pt)           the policy + config (what common/rollouts.py loads), atomically,
                                             each iteration (with `ema`: the weights' moving average)
         <out>.resume.pt                     the trained policy + optimiser states, for --resume
         <out>.csv                           one row per iteration: samples/s, episode length,
@@ -18,11 +18,11 @@ trajectories.py) whose start direction is the humanoid's heading +- `heading_noi
 [+ w_vel exp(-2 |v_root - v_path|^2), off by default]; `lead` > 0 shows the policy the path moved
 by lead (target now - root) along the path, `lead_cross` the same across it (off by default);
 `stand_radius` > 0 hands the paths that stay that close to their start to the stand skill in the
-rollouts of evaluate.py (training always runs the walk: the stand skill is a fixed controller);
+rollouts of common/rollouts.py (training always runs the walk: the stand skill is a fixed controller);
 `phase_speed` > 0 runs the phase clock (observation and style reference) faster on paths faster
 than the walk clip (off by default: DeepMimic's fixed clock); `fast_from` saves another
 checkpoint's policy in the output as its fast skill, which takes the paths of mean speed >=
-`fast_speed` in evaluate.py's rollouts (a walk fine-tuned on fast paths only; it no longer walks at
+`fast_speed` in the rollouts (common/rollouts.py) (a walk fine-tuned on fast paths only; it no longer walks at
 1 m/s), and `slow_from` one as its slow skill, which takes those of mean speed < `slow_below` (a
 walk fine-tuned on slow paths only).
 
@@ -101,22 +101,22 @@ class Config:
     w_traj: float = 0.6              # reward weight of the path term exp(-2 d^2)
     w_style: float = 0.4             # reward weight of the style term r_style
     style_clip: str = "humanoid3d_walk.txt"   # the clip the style term imitates and the phase clock
-                                     # runs on (saved, evaluate.py rolls out with it)
+                                     # runs on (saved: the rollouts run with it)
     w_power: float = 2e-4            # reward weight w_p of the power penalty [1/W]
     w_vel: float = 0.0               # optional root-velocity term (common/humanoid.py), not PACER's
     max_dist: float = 2.0            # an episode ends when the root is this far from its target [m]
     lead: float = 0.0                # outer-loop lead of the task input (common/humanoid.py); saved in
-                                     # the checkpoint, so evaluate.py rolls out with the same
+                                     # the checkpoint, so the rollouts run with the same
     lead_cross: float = 0.0          # ... and its part across the path
     phase_speed: float = 0.0         # exponent of the speed-set phase clock (common/humanoid.py; 0 =
-                                     # the clip's rate, DeepMimic's); saved, evaluate.py rolls out with it
+                                     # the clip's rate, DeepMimic's); saved: the rollouts run with it
     fast_from: str = ""              # the fast skill: this locomotion checkpoint's policy (with its own
                                      # leads and phase clock) is saved in the output and takes the paths
-    fast_speed: float = 1.3          # ... whose mean speed is at least this [m/s] in evaluate.py's rollouts
+    fast_speed: float = 1.3          # ... whose mean speed is at least this [m/s] in the rollouts
     slow_from: str = ""              # the slow skill: likewise, takes the paths ...
     slow_below: float = 0.5          # ... whose mean speed is below this [m/s] (chosen on validation)
     stand_radius: float = 0.0        # the stand skill (common/humanoid.py) takes the paths whose mean
-                                     # distance from their start is <= this in evaluate.py's rollouts;
+                                     # distance from their start is <= this in the rollouts;
                                      # saved in the checkpoint, not used in training (nothing to learn)
     speed_min: float = 0.0           # generated tau_f: slowest speed [m/s] ...
     speed_max: float = 3.0           # ... and fastest [m/s]
@@ -124,7 +124,7 @@ class Config:
     p_sharp: float = 0.15            # ... probability of one sharp turn (60-150 deg within 1 s)
     p_slow: float = 0.0              # episodes that start slow and stay slow (standing, shuffling):
                                      # their speeds are uniform in [0, SLOW_SPEED] m/s
-    p_case_start: float = 0.0        # h0 = evaluate.py's start of a case without a pose (START_PHASE)
+    p_case_start: float = 0.0        # share of episodes whose h0 is a pose-less case's start (START_PHASE)
     p_v0_free: float = 0.0           # episodes whose v_root0 is not tau_f's first step: a speed uniform in
                                      # [0, V0_FREE_MAX] m/s along the start heading (a real case's v_root0
                                      # is its last observed step: people slowing down or speeding up)
@@ -168,11 +168,11 @@ def new_episode(rng, states, cfg, gen_cfg, paths=None):
     """h0: a random frame of a random clip of `init_clips`, at the origin with a random heading;
     tau_f: a generated path that starts at the clip's speed within +-heading_noise_deg of the body's
     heading (or, with p_real_paths, a real train-split future turned the same way); the root
-    velocity is set to tau_f's first step, as evaluate.py sets up a case. With p_slow the generated
-    path starts and stays below SLOW_SPEED (a walking h0 that has to stop: evaluate's standing
-    cases). With p_case_start, h0 is instead evaluate.py's start of a case without a pose: the walk
+    velocity is set to tau_f's first step, as common/rollouts.py sets up a case. With p_slow the generated
+    path starts and stays below SLOW_SPEED (a walking h0 that has to stop: the standing
+    cases). With p_case_start, h0 is instead the rollouts' start of a case without a pose: the walk
     clip at START_PHASE, facing along and moving at tau_f's first step (a generated path then starts
-    at its own speed, as evaluate's generator cases do). With p_v0_free, v_root0 is instead a random
+    at its own speed, as the generator cases do). With p_v0_free, v_root0 is instead a random
     speed along the start heading."""
     case_start = cfg.p_case_start > 0 and rng.uniform() < cfg.p_case_start
     if case_start:

@@ -16,7 +16,7 @@ trajectories.py) either from v_root0 (speed and direction) or with no alignment 
 the seed), or is a real train-split future. Test-split paths are never used. Each pair is labelled
 by rollouts of the frozen policy (evaluate.py locomotion): the measured plausibility
     p = (1/S) sum_s exp(-2 d_s^2), d_s := inf after a fall,
-twice: started from j0 (the labels of the pose variant) and from the start evaluate.py gives a
+twice: started from j0 (the labels of the pose variant) and from the start common/rollouts.py gives a
 case without a pose, the walk clip at its start phase with v_root0 (`nopose_` labels, those of
 the variants that do not see j0: they predict what `evaluate.py locomotion` measures on data
 without poses).

@@ -1,4 +1,4 @@
-"""The HTP network (Social-Transmotion style) and its inputs: shared by train_htp.py and evaluate.py.
+"""The HTP network (Social-Transmotion style) and its inputs: shared by train_htp.py and evaluate.py htp.
 
 Inputs of a window (common/windows.py), built from the frames the predictor sees only (the last
 `obs_frames` observed frames; 2 = momentary observation), all relative to the primary's last

@@ -1,7 +1,7 @@
 """The locomotion environment: the DeepMimic humanoid of pybullet_data following a root trajectory.
 
-Used by train_locomotion.py (PPO), evaluate.py locomotion (rollouts of case files) and, later,
-train_locoval.py (labels). PyBullet DIRECT mode, flat ground, 240 Hz simulation, 30 Hz control,
+Used by train_locomotion.py (PPO), common/rollouts.py (rollouts of case files: evaluate.py
+locomotion, train_locoval.py's labels). PyBullet DIRECT mode, flat ground, 240 Hz simulation, 30 Hz control,
 stable PD (`STABLE_PD_CONTROL`) re-issued every substep, as the pretrained DeepMimic walk needs.
 
 Frames: inside, the simulation is DeepMimic's (y up, humanoid loaded with globalScaling 0.25);
@@ -28,8 +28,7 @@ the clip's cadence; with `phase_speed` e > 0 it runs faster where the path does,
 v_path the path's mean speed over the next PHASE_LOOKAHEAD s and v_clip the clip's root speed
 (~0.98 m/s): a humanoid on a fast path is asked for quicker steps, as people take them, rather than
 only for longer strides than the clip's; never slower than the clip's (the walk falls on a slowed
-clock: phase 15 trained a slow walk so and it fell; the committed slow skill walks on the clip's
-clock: checkpoints/README.md).
+clock: docs/experiments.md H14; the committed slow skill walks on the clip's clock).
 Reward (PACER's structure):
     r = w_traj * exp(-2 d^2) + w_style * exp(-2 sum_j w_j theta_j^2) - w_power * sum_j,axes |tau_j omega_j|
       [+ w_vel * exp(-2 |v_root - v_path|^2), optional, not PACER's: a speed signal that does not
@@ -115,8 +114,8 @@ SUBSTEPS = SIM_HZ // CONTROL_HZ
 TASK_POINTS, TASK_DT = POINTS, 1.0 / FPS       # the case-file horizon: 13 points 0.4 s apart
 STATE_SIZE, TASK_SIZE = 197, 2 * TASK_POINTS
 _TASK_STEPS = np.arange(TASK_POINTS) * round(TASK_DT * CONTROL_HZ)   # 0, 12, ..., 144 control steps
-# h0 of a case without a pose (evaluate.py): the walk clip at this phase of its cycle, the start the
-# phase-5 humanoid (locomotion_v2.pt) stayed up best from (chosen on validation paths: checkpoints/README.md)
+# h0 of a case without a pose (common/rollouts.py): the walk clip at this phase of its cycle, the start
+# the humanoid stayed up best from on validation paths (docs/experiments.md H3)
 START_PHASE = 0.6875
 LEAD_MIN_SPEED = 0.3      # m/s: no lead where the path moves slower (standing: no direction to lead along)
 # the path's direction of motion (the lead's) and velocity (w_vel's) now: its central difference

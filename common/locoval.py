@@ -1,6 +1,6 @@
 """The LocoVal function: plausibility in [0, 1] of following tau_f from (j0, v_root0).
 
-Shared by train_locoval.py (training), train_htp.py (EmLoco loss) and evaluate.py (filter, score).
+Shared by train_locoval.py (training), train_htp.py (EmLoco loss), common/metrics.py (the filter's scores) and evaluate.py score.
 
     score = sigmoid(MLP(norm([canon(tau_f)[1:], canon(v_root0), canon(j0)])))
 
@@ -78,7 +78,8 @@ def inputs_from_predictions(obs, pred, fps, obs_pose=None):
     frame's step at 30 fps would let a predictor steer the whole continuation with its last
     point), v_root0 (B, K, 2)
     from the last two observed positions, j0 (B, K, 24, 3) the last observed pose. New tensors:
-    nothing shared is edited in place (the official code corrupts the pose across heads so)."""
+    v_root0 and j0 are read-only expanded views: nothing shared is edited in place (the official
+    code corrupts the pose across heads so)."""
     B, K, T, _ = pred.shape
     start = obs[:, -1]                                               # (B, 2)
     full = torch.cat([start[:, None, None].expand(B, K, 1, 2), pred], 2)   # (B, K, T + 1, 2)

@@ -29,7 +29,8 @@ CHUNK = 8                 # cases per worker task
 
 
 def rollout(env, policy, state, traj, record=None):
-    """One deterministic 4.8 s rollout -> metrics dict (and root path / frames when recording)."""
+    """One deterministic 4.8 s rollout -> metrics dict; record(env, k), when given, is called after
+    each control step k (evaluate.py's film)."""
     steps = int(round(HORIZON * CONTROL_HZ))
     obs = env.reset(state, traj, FPS)
     dists, fell = [], False

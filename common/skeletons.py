@@ -22,7 +22,6 @@ IDX = {n: i for i, n in enumerate(SMPL24)}
 # Left/right pairs, as (left index, right index), grouped the way the swap fix checks them.
 LR = {s: (IDX["left_" + s], IDX["right_" + s]) for s in
       ["hip", "knee", "ankle", "foot", "collar", "shoulder", "elbow", "wrist", "hand"]}
-LR_PAIRS = list(LR.values())
 
 # Rest pose: absolute joint positions [m] (left side; the right side mirrors y).
 _REST_LEFT = {
@@ -48,7 +47,6 @@ def _template():
 
 
 TEMPLATE_REST, TEMPLATE_OFFSETS = _template()   # (24, 3) each
-HIP_TO_FLOOR = 0.97  # pelvis height of the template standing on flat feet [m]
 
 # ---------------------------------------------------------------- source layouts
 LAYOUTS = {

@@ -1,9 +1,7 @@
 # The settings of the committed checkpoints/locoval_*.pt (see checkpoints/README.md):
-#   python train_locoval.py --config configs/train_locoval_committed.yaml
-# Labelled by rollouts of the humanoid checkpoints/locomotion_v6.pt (phase 11, sha256
-# b83a636d1c5c31c4...: phase 10's walk + the stand skill; the committed locomotion.pt until phase 14
-# added the fast skill: the LocoVals are not relabelled by it yet). The previous committed LocoVals, labelled
-# by locomotion_v2.pt, are in checkpoints/locoval_v2/ (configs/train_locoval_v2.yaml).
+#   python train_locoval.py --config configs/train_locoval_committed.yaml --out-dir out/locoval
+# Labelled by rollouts of the humanoid checkpoints/locomotion_v6.pt (sha256 b83a636d1c5c31c4: the walk
+# + the stand skill, without the slow and fast skills of checkpoints/locomotion.pt).
 policy: checkpoints/locomotion_v6.pt
 # Real train-split paths: the demo tracks' train split and the two ETH/UCY recordings that are in
 # no test split used here (zara03, uni_examples), so hotel / univ / zara1 / zara2 test futures stay

@@ -49,8 +49,8 @@ class Config:
     locovals: tuple = ("checkpoints/locoval_traj_vel_pose.pt",)
     samples: int = 2000                       # futures drawn per window
     seed: int = 0
-    out: str = "results/demo_bound.md"
-    figure: str = "results/figures/demo_bound.png"   # six windows drawn ("" = none)
+    out: str = "out/demo_bound.md"
+    figure: str = "out/demo_bound.png"        # six windows drawn ("" = none)
 
 
 def geometric_median(x, iters=100):
