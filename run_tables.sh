@@ -97,7 +97,7 @@ figures() {   # the README's demo figures, from the committed K = 20 EmLoco pred
 benchmarks() {   # each benchmark measures its settings side by side in one run
     need_demo_data
     { $PY benchmarks/bench_htp.py; echo; $PY benchmarks/bench_locoval.py; echo; $PY benchmarks/bench_locomotion.py; } \
-        > out/tables/benchmarks.md
+        | grep -v "^b3Warning\|^urdfdom" > out/tables/benchmarks.md       # PyBullet's URDF notes go to stdout
     cp out/tables/benchmarks.md "$RESULTS/benchmarks.md"
 }
 

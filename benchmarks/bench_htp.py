@@ -62,7 +62,7 @@ def main():
     w = load_windows(a.data, "train", 9, 12, 2.5)
     locoval = load_locoval(a.locoval)
     print(f"HTP on {len(w['obs'])} demo windows (9 + 12 frames, poses, up to 8 neighbours), batch 64, "
-          f"{torch.get_num_threads()} threads")
+          f"{torch.get_num_threads()} threads:\n")
     print("| setting | training samples/s | ratio |")
     print("| --- | --- | --- |")
     base = None
