@@ -345,7 +345,14 @@ def main(argv=None):
     if argv[0] not in subs:
         raise SystemExit(f"{usage}\nevaluate: error: unknown subcommand '{argv[0]}'")
     sub, rest = argv[0], argv[1:]
-    cfg = load_config(subs[sub], rest, f"evaluate.py {sub}", f"configs/evaluate_{sub}.yaml")
+    lines = __doc__.splitlines()                       # the subcommand's lines of the docstring above
+    at = next(i for i, line in enumerate(lines) if line.split()[:1] == [sub])
+    what = lines[at].split(None, 1)[1]
+    for line in lines[at + 1:]:
+        if not line.startswith(" " * 14):
+            break
+        what += " " + line.strip()
+    cfg = load_config(subs[sub], rest, f"evaluate.py {sub}: {what}", f"configs/evaluate_{sub}.yaml")
     seed_everything(cfg.seed)
     if sub == "cases":
         out = build_cases(cfg)

@@ -23,6 +23,7 @@ FUTURE = POINTS - 1       # predicted frames: 12 at 2.5 fps = 4.8 s
 
 
 def check_cases(data, path):
+    """The case file `data` read from `path`, checked (keys, shapes, finite); else a DataError."""
     t = data.get("trajectory")
     if t is None:
         raise DataError(f"{path}: missing key 'trajectory'; found {sorted(data)}")
@@ -36,6 +37,7 @@ def check_cases(data, path):
         if k in data and not np.isfinite(data[k]).all():
             raise DataError(f"{path}: '{k}' holds NaN or inf")
     return data
+
 
 @dataclasses.dataclass
 class CasesConfig:
@@ -52,7 +54,9 @@ class CasesConfig:
     out: str = "out/cases.npz"       # the case file written
     seed: int = 0                    # random seed (generated paths, subsets)
 
+
 def build_cases(cfg):
+    """The arrays of a case file (trajectory, velocity, optional pose and scene) from cfg.source."""
     rng = np.random.default_rng(cfg.seed)
     if cfg.source == "generator":
         gen = GeneratorConfig(speed_min=cfg.speed_min, speed_max=cfg.speed_max, p_stop=0.0)

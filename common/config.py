@@ -76,8 +76,10 @@ def load_config(cfg_cls, argv=None, description=None, default_yaml=None):
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override one config value (repeatable)")
     for name in names:
+        text = helps.get(name) or name
+        text = text if "default" in text else f"{text} (default: {defaults[name]!r})"   # a comment may say it
         parser.add_argument("--" + name.replace("_", "-"), dest="flag_" + name, default=None, metavar="VALUE",
-                            help=f"{helps.get(name) or name} (default: {defaults[name]!r})".replace("%", "%%"))
+                            help=text.replace("%", "%%"))
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
 
     values, origin = {}, {}                     # origin: where each value came from, for errors
