@@ -453,6 +453,18 @@ SDD_SCALE_FILES = ("estimated_scales.yaml", "estimated_scales.yml", "estimated_s
                    "scales.yaml", "scales.yml", "scales.json", "scales.txt")
 
 
+def _sdd_yaml(path, kind):
+    """The content of a YAML / JSON `kind` ('scale' or 'split') file."""
+    import yaml
+    try:
+        with open(path) as f:
+            return yaml.safe_load(f)
+    except FileNotFoundError:
+        raise DataError(f"{path}: {kind} file not found") from None
+    except yaml.YAMLError as e:
+        raise DataError(f"{path}: not a YAML / JSON {kind} file ({e})") from None
+
+
 def read_sdd_scales(path):
     """A metres-per-pixel scale file -> {(scene, video): scale}. YAML or JSON: scene -> video ->
     scale, the scale a number or a mapping with a 'scale' key (as OpenTraj's estimated_scales.yaml:
@@ -474,14 +486,7 @@ def read_sdd_scales(path):
         except FileNotFoundError:
             raise DataError(f"{path}: scale file not found") from None
     else:
-        import yaml
-        try:
-            with open(path) as f:
-                data = yaml.safe_load(f)
-        except FileNotFoundError:
-            raise DataError(f"{path}: scale file not found") from None
-        except yaml.YAMLError as e:
-            raise DataError(f"{path}: not a YAML / JSON scale file ({e})") from None
+        data = _sdd_yaml(path, "scale")
     if not data:
         raise DataError(f"{path}: empty scale file")
     if not isinstance(data, dict) or not all(isinstance(v, dict) for v in data.values()):
@@ -534,6 +539,7 @@ def _sdd_rows(path):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")          # an empty file is reported below
+            # two numeric reads of the file are 3x faster than one read as text converted after
             rows = np.loadtxt(path, usecols=range(9), dtype=np.float64, ndmin=2, comments=None,
                               quotechar='"')
             labels = np.loadtxt(path, usecols=9, dtype=str, ndmin=1, comments=None, quotechar='"')
@@ -559,15 +565,8 @@ def _sdd_splits(splits):
     or a YAML / JSON file of either."""
     src = "<splits>"
     if not isinstance(splits, dict):
-        import yaml
         src = str(splits)
-        try:
-            with open(splits) as f:
-                splits = yaml.safe_load(f)
-        except FileNotFoundError:
-            raise DataError(f"{src}: split file not found") from None
-        except yaml.YAMLError as e:
-            raise DataError(f"{src}: not a YAML / JSON split file ({e})") from None
+        splits = _sdd_yaml(src, "split")
     if not isinstance(splits, dict):
         raise DataError(f"{src}: expected a mapping '<scene>_<video>' -> split, or split -> [names]")
     if splits and all(k in SPLITS and isinstance(v, (list, tuple)) for k, v in splits.items()):

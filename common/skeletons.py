@@ -9,7 +9,6 @@ the midpoint of two of its joints; every other SMPL joint is derived geometrical
 midpoints and derived joints are marked derived in the output.
 """
 import numpy as np
-import torch
 
 from common.kinematics import axis_rotation, yaw_of
 
@@ -136,10 +135,11 @@ def body_facing(t):
     hip) + (left shoulder - right shoulder); in numpy, NaN joints count as zero."""
     left = (t[..., IDX["left_hip"], :2] - t[..., IDX["right_hip"], :2]
             + t[..., IDX["left_shoulder"], :2] - t[..., IDX["right_shoulder"], :2])
-    if isinstance(t, torch.Tensor):
-        return torch.stack([left[..., 1], -left[..., 0]], -1)
-    left = np.nan_to_num(left)
-    return np.stack([left[..., 1], -left[..., 0]], -1)
+    if isinstance(t, np.ndarray):
+        left = np.nan_to_num(left)
+        return np.stack([left[..., 1], -left[..., 0]], -1)
+    import torch                       # here, so that numpy-only stages do not load torch
+    return torch.stack([left[..., 1], -left[..., 0]], -1)
 
 
 def body_forward(t):

@@ -10,7 +10,6 @@ probability p_sharp the path makes one sharp turn of 60-150 deg within 1 s.
 import dataclasses
 
 import numpy as np
-import torch
 
 FPS, POINTS = 2.5, 13            # 0.4 s apart, 4.8 s
 HORIZON = (POINTS - 1) / FPS     # 4.8 s
@@ -63,8 +62,10 @@ def rotate(xy, c, s):
     """Rotate ground vectors xy (..., 2) (numpy or torch) by the angle of cosine c and sine s
     (scalars or arrays broadcast against xy[..., 0]):  x' = c x - s y,  y' = s x + c y."""
     x, y = xy[..., 0], xy[..., 1]
-    stack = torch.stack if isinstance(xy, torch.Tensor) else np.stack
-    return stack([c * x - s * y, s * x + c * y], -1)
+    if isinstance(xy, np.ndarray):
+        return np.stack([c * x - s * y, s * x + c * y], -1)
+    import torch                       # here, so that numpy-only stages do not load torch
+    return torch.stack([c * x - s * y, s * x + c * y], -1)
 
 
 def rotate_xy(xy, yaw):
