@@ -18,6 +18,12 @@ Steps, per person sequence:
      c. whole body: the facing direction (from the hip and shoulder axes) must agree with the
         walking direction, the feet, and the facing of neighbouring frames; the labelling with
         the lowest cost is found by dynamic programming over the sequence (2 states per frame);
+   causal on val/test (CAUSAL_SPLITS), so that what a predictor observes never depends on what
+   comes after it: frame t is decided as the train rule decides the last frame of the track cut
+   at t (walking direction by the backward difference at t, the argmin of the forward cost at t,
+   no backtracking), from frames <= t only; the train rule's no-cue majority vote needs the whole
+   track, so a val/test track with no cue so far keeps its labels. Train keeps the whole-track
+   rule (central differences, Viterbi backtracked over the whole track);
 3. derive the missing joints geometrically (skeletons.derive_missing);
 4. fit a skeleton with SMPL topology: per-person rest offsets (bone lengths and directions),
    per-frame local joint rotations (6D parametrisation) and root position, by least squares
@@ -37,7 +43,7 @@ from tqdm import tqdm
 from common.config import load_config, save_config
 from common.io import DataError, atomic_write_text, seed_everything
 from common.kinematics import forward_kinematics, mat_to_quat
-from common.readers import SPLITS, read_source
+from common.readers import CAUSAL_SPLITS, SPLITS, read_source
 from common.schema import save
 from common.skeletons import (IDX, LR, SMPL24, SMPL24_PARENTS, TEMPLATE_OFFSETS, body_forward,
                               derive_missing, map_to_smpl)
@@ -79,9 +85,46 @@ def _unit(v):
     return v / (np.linalg.norm(v, axis=-1, keepdims=True) + 1e-9)
 
 
-def fix_swaps(t, person, frame, root, fps, direct, beta, min_speed, margin):
+def label_facing(unary, agree, same, beta, last=None):
+    """Step 2c on one track: states (T,), 1 = the frame's left/right labels are swapped.
+    unary (T, 2) cost of state 0/1; agree (T,) cos of the facing change from the previous row;
+    same (T,) the previous row is the previous frame.
+    last None (train): the cheapest labelling of the whole track (Viterbi, backtracked; with no cue
+      at all the majority is right).
+    last (T, 2) (val/test, causal): each frame's unary as the last frame of the track cut there
+      (backward velocity); the state of frame t is the argmin of the forward cost of the track cut
+      at t, i.e. the last state of its cheapest labelling: frames <= t only."""
+    T = len(unary)
+
+    def step(cost, i, u):   # cost_i(s) = min_r [cost_{i-1}(r) + pair_i(r, s)] + u(s), and its argmin r
+        if not same[i]:
+            return cost.min() + u, np.full(2, cost.argmin())
+        keep, flip = beta * (1 - agree[i]) / 2, beta * (1 + agree[i]) / 2   # pair: beta (1 -+ cos) / 2
+        trans = cost[:, None] + np.array([[keep, flip], [flip, keep]])
+        return trans.min(0) + u, trans.argmin(0)
+
+    cost, back, state = unary[0].copy(), np.zeros((T, 2), int), np.zeros(T, int)
+    if last is not None:
+        state[0] = last[0].argmin()
+    for i in range(1, T):
+        if last is not None:
+            state[i] = step(cost, i, last[i])[0].argmin()
+        cost, back[i] = step(cost, i, unary[i])
+    if last is not None:
+        return state
+    s = cost.argmin()
+    for i in range(T - 1, -1, -1):
+        state[i] = s
+        s = back[i][s]
+    if unary.sum() < 1e-6 and state.mean() > 0.5:   # no cue at all: majority is right
+        state = 1 - state
+    return state
+
+
+def fix_swaps(t, person, frame, root, fps, direct, beta, min_speed, margin, causal=False):
     """Swap back left/right-swapped joints of SMPL targets t (N, 24, 3), in place.
-    Rows are sorted by (person, frame). Returns swapped (N,) bool."""
+    Rows are sorted by (person, frame). causal (val/test): each frame decided as the train rule
+    decides the last frame of its track cut there (label_facing). Returns swapped (N,) bool."""
     n = len(t)
     before = t.copy()
     # a. limbs vs their parents
@@ -97,39 +140,25 @@ def fix_swaps(t, person, frame, root, fps, direct, beta, min_speed, margin):
     facing = body_forward(t)
     same = np.r_[False, (person[1:] == person[:-1]) & (np.diff(frame) == 1)]
     dt = 1.0 / fps
-    vel = np.zeros((n, 2))
+    vel = np.zeros((2, n, 2))   # v_i = (root_hi - root_lo) / ((hi - lo) dt): [central, backward]
     for i in range(n):
         lo = i - 1 if same[i] else i
-        hi = i + 1 if i + 1 < n and same[i + 1] else i
-        if hi > lo:
-            vel[i] = (root[hi] - root[lo]) / ((hi - lo) * dt)
+        for k, hi in enumerate((i + 1 if i + 1 < n and same[i + 1] else i, i)):
+            if hi > lo:
+                vel[k, i] = (root[hi] - root[lo]) / ((hi - lo) * dt)
     speed = np.linalg.norm(vel, axis=-1)
     w_walk = np.clip((speed - min_speed) / 0.3, 0.0, 1.0)
-    cue = w_walk * (facing * _unit(vel)).sum(-1)
+    cue = w_walk * (facing * _unit(vel)).sum(-1)                                # (2, N)
     if direct[LR["foot"][0]]:
         feet = _lateral(t, (LR["foot"][0], LR["ankle"][0])) + _lateral(t, (LR["foot"][1], LR["ankle"][1]))
         cue = cue + (facing * _unit(feet)).sum(-1)
-    unary = np.stack([(np.abs(cue) - cue) / 2, (np.abs(cue) + cue) / 2], -1)   # cost of state 0/1
+    unary = np.stack([(np.abs(cue) - cue) / 2, (np.abs(cue) + cue) / 2], -1)   # (2, N, 2) cost of state 0/1
     agree = np.r_[0.0, (facing[1:] * facing[:-1]).sum(-1)]
     state = np.zeros(n, int)
     starts = np.flatnonzero(~np.r_[False, person[1:] == person[:-1]])
     for a, b in zip(starts, np.r_[starts[1:], n]):
-        cost, back = unary[a].copy(), np.zeros((b - a, 2), int)
-        for i in range(a + 1, b):
-            if same[i]:   # pairwise: flipping one frame against the previous costs beta * (1+cos)/2
-                keep, flip = beta * (1 - agree[i]) / 2, beta * (1 + agree[i]) / 2
-                trans = cost[:, None] + np.array([[keep, flip], [flip, keep]])
-                back[i - a] = trans.argmin(0)
-                cost = trans.min(0) + unary[i]
-            else:
-                back[i - a] = cost.argmin()
-                cost = cost.min() + unary[i]
-        s = int(cost.argmin())
-        for i in range(b - 1, a - 1, -1):
-            state[i] = s
-            s = back[i - a][s]
-        if unary[a:b].sum() < 1e-6 and state[a:b].mean() > 0.5:   # no cue at all: majority is right
-            state[a:b] = 1 - state[a:b]
+        last = unary[1, a:b] if causal else None
+        state[a:b] = label_facing(unary[0, a:b], agree[a:b], same[a:b], beta, last)
     _swap(t, state == 1, list(LR.values()))
     return ~np.all(np.isclose(np.nan_to_num(t), np.nan_to_num(before)), axis=(1, 2))
 
@@ -203,12 +232,16 @@ def convert(cfg):
         raise DataError(f"{cfg.input}: no row has a valid pose")
     swapped = np.zeros(n, bool)
     if cfg.swap_fix:
-        rows = np.flatnonzero(valid)
-        sub = target[rows]
-        swapped[rows] = fix_swaps(sub, tracks["person"][rows], tracks["frame"][rows],
-                                  tracks["root"][rows].astype(np.float64), float(tracks["fps"]),
-                                  direct, cfg.beta, cfg.min_speed, cfg.swap_margin)
-        target[rows] = sub
+        held_out = np.isin(tracks["split"], CAUSAL_SPLITS)
+        for causal in (False, True):   # train: whole track; val/test: frames up to each frame
+            rows = np.flatnonzero(valid & (held_out == causal))
+            if not len(rows):
+                continue
+            sub = target[rows]
+            swapped[rows] = fix_swaps(sub, tracks["person"][rows], tracks["frame"][rows],
+                                      tracks["root"][rows].astype(np.float64), float(tracks["fps"]),
+                                      direct, cfg.beta, cfg.min_speed, cfg.swap_margin, causal)
+            target[rows] = sub
     target = derive_missing(target)
 
     rows = np.flatnonzero(valid)

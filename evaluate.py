@@ -27,8 +27,9 @@ from common.cases import CasesConfig, build_cases, check_cases
 from common.config import load_config, save_config
 from common.humanoid import CONTROL_HZ, START_PHASE, InitialStates
 from common.io import DataError, atomic_save_npz, atomic_write_text, read_npz, seed_everything
-from common.metrics import (PRIMITIVE_BINS, binned_ade, check_predictions, displacement, locoval_filter,
-                            prediction_metrics)
+from common.locoval import labeller_mismatch
+from common.metrics import (FILTER_RULES, PRIMITIVE_BINS, binned_ade, check_predictions, displacement,
+                            locoval_filter, prediction_metrics)
 from common.policy import load_policy
 from common.rollouts import case_state, rollout, rollout_cases, skill_for, skills, summary
 from common.trajectories import HORIZON, mean_speed
@@ -101,7 +102,12 @@ def film(cfg, path, frames=6):
 class MetricsConfig:
     predictions: str = "out/predictions.npz"   # predictions file (evaluate.py htp, or any predictor's)
     locoval: str = ""                          # LocoVal checkpoint ('' = no plausibility, no filter)
+    humanoid: str = "checkpoints/locomotion.pt"  # the humanoid the scores stand for: a warning when
+                                               # the LocoVal was labelled by another ('' = no check)
     lambdas: tuple = (0.75, 0.8, 0.85)         # lambda_ sweep of the LocoVal filter
+    filter_rule: str = "paper"                 # paper (seed B.4: drop heads scoring < lambda_) | median
+                                               # (ours, beside the paper's: drop heads scoring <
+                                               # lambda_ x their sample's median head score)
     true_fps: float = 0.0                      # the recording's real frame rate when the file's
                                                # fps is nominal (ETH/UCY `eth`: 25 / 6; README)
     figures: str = ""                          # folder for the PNG figures ('' = none)
@@ -112,8 +118,12 @@ class MetricsConfig:
 
 
 def compute_metrics(cfg):
+    if cfg.filter_rule not in FILTER_RULES:
+        raise DataError(f"metrics: unknown filter_rule '{cfg.filter_rule}' ({', '.join(FILTER_RULES)})")
+    if cfg.locoval and cfg.humanoid and (warning := labeller_mismatch(cfg.locoval, cfg.humanoid)):
+        print(f"evaluate metrics: {warning}", file=sys.stderr)
     data = check_predictions(read_npz(cfg.predictions), cfg.predictions)
-    out, scores = prediction_metrics(data, cfg.locoval, cfg.lambdas, cfg.true_fps)
+    out, scores = prediction_metrics(data, cfg.locoval, cfg.lambdas, cfg.true_fps, cfg.filter_rule)
     if cfg.figures:
         prediction_figures(cfg, data, scores)
     return {"predictions": cfg.predictions, **out}
@@ -218,13 +228,16 @@ def table_rows(r, kind):
         return [("", [r[k] for k in FILTER_KEYS[:4]] + [r["mean_speed"]["pred"], r["mean_speed"]["gt"]]
                  + [r["chi_square"][k] for k in PRIMITIVE_BINS] + [r.get("plausibility_mean", np.nan)])]
     return [("no filter", [r[k] for k in FILTER_KEYS[:4]] + [np.nan] * 3)] + [
-        (f"filter λ={fr['lambda']:g}", [fr[k] for k in FILTER_KEYS]) for fr in r.get("filter", [])]
+        (f"filter λ={fr['lambda']:g}", [fr[k] for k in FILTER_KEYS]) for fr in r.get("filter", [])] + [
+        (f"{rule} filter (ours) λ={fr['lambda']:g}", [fr[k] for k in FILTER_KEYS])   # beside the paper's
+        for rule in FILTER_RULES[1:] for fr in r.get(f"filter_{rule}", [])]
 
 
 def metrics_table(cfg):
     """Markdown of metrics files (evaluate.py metrics). kind 'filter': per name, ADE/FDE and
     minADE/minFDE, then per lambda_ of the filter the same with the filter and the rejected heads'
-    ADE/FDE (seed Table 14 shape); kind 'motion': per name, displacement, mean step speed of the
+    ADE/FDE (seed Table 14 shape), then the same for our rule where the files hold it (metrics
+    --filter-rule median); kind 'motion': per name, displacement, mean step speed of the
     heads and the ground truth, chi-square of the motion primitives, mean LocoVal score; kind
     'locomotion': per name, success, no fall, mean error and plausibility of rollouts. Files that
     share a name are seeds of one row: mean ± std over them; the `mean` row averages the names per
@@ -242,16 +255,19 @@ def metrics_table(cfg):
     names = list(cfg.names) or [os.path.basename(p).split(".")[0] for p in cfg.metrics]
     if len(names) != len(rows):
         raise DataError(f"table: {len(names)} names for {len(rows)} metrics files")
-    groups = {}                                           # name -> [rows of each seed]
+    groups, parts = {}, set()                             # name -> [rows of each seed]; per-recording names
     for name, r in zip(names, rows):
         groups.setdefault(name, []).append(table_rows(r, cfg.kind))
+        for scene, sub in (r.get("per_scene", {}).items() if cfg.kind == "locomotion" else ()):
+            groups.setdefault(f"{name}: {scene}", []).append(table_rows(sub, cfg.kind))   # per recording
+            parts.add(f"{name}: {scene}")
     labels = [s for s, _ in next(iter(groups.values()))[0]]
     if any([s for s, _ in f] != labels for g in groups.values() for f in g):
-        raise DataError("table: the metrics files were made with different filter lambdas")
+        raise DataError("table: the metrics files were made with different filter lambdas or rules")
     values = {n: np.array([[v for _, v in f] for f in g], float) for n, g in groups.items()}  # (S, rows, cols)
     seeds = {len(v) for v in values.values()}
-    if cfg.mean and len(values) > 1 and len(seeds) == 1:
-        values["mean"] = np.mean(list(values.values()), 0)   # per seed, the mean over names
+    if cfg.mean and len(values) - len(parts) > 1 and len(seeds) == 1:   # per seed, the mean over names
+        values["mean"] = np.mean([v for n, v in values.items() if n not in parts], 0)
     spread = max(len(v) for v in values.values()) > 1
     integer = []
     if cfg.kind == "locomotion":
@@ -311,6 +327,8 @@ def htp_predictions(cfg):
 @dataclasses.dataclass
 class ScoreConfig:
     checkpoint: str = "checkpoints/locoval_traj_vel.pt"  # LocoVal checkpoint (train_locoval.py)
+    humanoid: str = "checkpoints/locomotion.pt"  # the humanoid the scores stand for: a warning when
+                                     # the LocoVal was labelled by another ('' = no check)
     cases: str = "out/cases.npz"     # case file (evaluate.py cases)
     out: str = "out/scores.npz"      # plausibility (N,) of each case
     seed: int = 0                    # random seed
@@ -320,6 +338,8 @@ def score_cases(cfg):
     """plausibility (N,) of every case by the LocoVal; its variant says which inputs it needs."""
     from common.locoval import load_locoval
     model = load_locoval(cfg.checkpoint)
+    if cfg.humanoid and (warning := labeller_mismatch(cfg.checkpoint, cfg.humanoid)):
+        print(f"evaluate score: {warning}", file=sys.stderr)
     cases = check_cases(read_npz(cfg.cases), cfg.cases)
     need = {"traj_vel": ["velocity"], "traj_vel_pose": ["velocity", "pose"]}.get(model.variant, [])
     missing = [k for k in need if k not in cases]
@@ -369,10 +389,11 @@ def main(argv=None):
         save_config(cfg, cfg.out)
         print(f"evaluate metrics: {out['samples']} samples x {out['heads']} heads: ADE {out['ADE']:.3f} "
               f"FDE {out['FDE']:.3f} minADE {out['minADE']:.3f} minFDE {out['minFDE']:.3f}")
-        for r in out.get("filter", []):
-            print(f"  LocoVal filter lambda {r['lambda']:.2f}: ADE {r['ADE']:.3f} FDE {r['FDE']:.3f} "
-                  f"minADE {r['minADE']:.3f} minFDE {r['minFDE']:.3f}; rejected {r['rejected_heads']} heads "
-                  f"(ADE {r['rejected_ADE']:.3f}, FDE {r['rejected_FDE']:.3f})")
+        for rule in FILTER_RULES:
+            for r in out.get("filter" if rule == "paper" else f"filter_{rule}", []):
+                print(f"  LocoVal filter{'' if rule == 'paper' else f' ({rule}, ours)'} lambda {r['lambda']:.2f}: "
+                      f"ADE {r['ADE']:.3f} FDE {r['FDE']:.3f} minADE {r['minADE']:.3f} minFDE {r['minFDE']:.3f}; "
+                      f"rejected {r['rejected_heads']} heads (ADE {r['rejected_ADE']:.3f}, FDE {r['rejected_FDE']:.3f})")
         return out
     if sub == "table":
         out = metrics_table(cfg)
@@ -396,6 +417,9 @@ def main(argv=None):
     out = evaluate_locomotion(cfg)
     atomic_save_npz(cfg.out, **out)
     s = {"checkpoint": cfg.checkpoint, "case_file": cfg.cases, **summary(out)}
+    scene = read_npz(cfg.cases).get("scene")
+    if scene is not None:                                  # real futures: per recording too
+        s["per_scene"] = {str(n): summary({k: v[scene == n] for k, v in out.items()}) for n in np.unique(scene)}
     atomic_write_text(cfg.out + ".summary.json", json.dumps(s, indent=1))
     save_config(cfg, cfg.out)
     if cfg.film >= 0:

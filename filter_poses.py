@@ -15,7 +15,14 @@ Filters (seed A.3), each switchable, applied per split to rows whose pose is val
                each joint from its centred moving average (window `window` frames), z-scored per
                joint over the sequence; remove the pose where at least `min_joints` joints have a
                z-score above `z_threshold` (min_joints = 1 is the literal per-joint rule; 3 keeps
-               the normal swing of arms and legs at 2.5 fps from removing clean poses)
+               the normal swing of arms and legs at 2.5 fps from removing clean poses).
+               Causal on val/test (CAUSAL_SPLITS), so that an observed frame's pose_valid never
+               depends on later frames: the trailing moving average (the `window` frames ending
+               at t) and the z-score against the frames seen so far, t included,
+                   z_t = (d_t - mean(d_0..d_t)) / std(d_0..d_t);
+               a sequence's first 2 frames are kept (as sequences under 3 frames are on train),
+               and with n frames seen z <= sqrt(n - 1), so z_threshold 2 keeps the first 5.
+               Train keeps the centred window and the whole-sequence z-score.
   action       remove poses whose action label is not locomotion (`locomotion_actions`); labels
                from `actions` (CSV with header scene,person,frame,action, an empty frame meaning
                the whole track; or a JSON list of such objects) or the file's own `action` column
@@ -29,6 +36,7 @@ import numpy as np
 
 from common.config import load_config, save_config
 from common.io import DataError, atomic_write_text, seed_everything
+from common.readers import CAUSAL_SPLITS
 from common.schema import load, save
 from common.skeletons import IDX, heading_aligned
 
@@ -61,21 +69,28 @@ def rule_filter(pose, m):
     return ~ok
 
 
-def consistency_filter(pose, person, frame, window, z_threshold, min_joints):
-    """Rows of one split, sorted by (person, frame) -> removed (N,) bool."""
+def consistency_filter(pose, person, frame, window, z_threshold, min_joints, causal=False):
+    """Rows of one split, sorted by (person, frame) -> removed (N,) bool.
+    causal (val/test): trailing window and the z-score against the frames seen so far."""
     aligned = heading_aligned(pose)
     removed = np.zeros(len(pose), bool)
     half = window // 2
     for p in np.unique(person):
         idx = np.flatnonzero(person == p)
-        if len(idx) < 3:
+        if len(idx) < 3 and not causal:
             continue
         f, a = frame[idx], aligned[idx]
         dist = np.empty((len(idx), 24))                  # (T, 24) distance from moving average
-        for k in range(len(idx)):
-            near = np.abs(f - f[k]) <= half              # centred window, same sequence
+        for k in range(len(idx)):                        # same sequence; trailing or centred window
+            near = (f <= f[k]) & (f > f[k] - window) if causal else np.abs(f - f[k]) <= half
             dist[k] = np.linalg.norm(a[k] - a[near].mean(0), axis=-1)
-        z = (dist - dist.mean(0)) / (dist.std(0) + 1e-9)  # z-score of each joint over the sequence
+        if causal:   # z-score of each joint against the frames seen so far; first 2 frames kept
+            z = np.zeros_like(dist)
+            for k in range(2, len(idx)):
+                seen = dist[:k + 1]
+                z[k] = (dist[k] - seen.mean(0)) / (seen.std(0) + 1e-9)
+        else:        # z-score of each joint over the sequence
+            z = (dist - dist.mean(0)) / (dist.std(0) + 1e-9)
         removed[idx] = (z > z_threshold).sum(1) >= min_joints
     return removed
 
@@ -163,11 +178,11 @@ def main(argv=None):
         removed["rule"] = rule_filter(data["pose"], cfg.rule_margin) & valid
     if "consistency" in cfg.filters:
         r = np.zeros(len(valid), bool)
-        for s in splits:     # per split, per person sequence
+        for s in splits:     # per split, per person sequence; val/test causal
             rows = np.flatnonzero(valid & (data["split"] == s))
             r[rows] = consistency_filter(data["pose"][rows], data["person"][rows],
                                          data["frame"][rows], cfg.window, cfg.z_threshold,
-                                         cfg.min_joints)
+                                         cfg.min_joints, causal=s in CAUSAL_SPLITS)
         removed["consistency"] = r
     if "action" in cfg.filters:
         if cfg.actions:

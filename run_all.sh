@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job: every stage in sequence on the embedded demo data, ending with the results table.
 #   bash run_all.sh              the long stages from the committed checkpoints (a few minutes)
-#   bash run_all.sh --retrain    retrain the LocoVal (rollout labels, ~30 min) and both HTP models
-# (Retraining the humanoid itself takes ~50 min: commands in checkpoints/README.md.) Outputs in out/.
+#   bash run_all.sh --retrain    retrain the LocoVal (rollout labels by checkpoints/locomotion.pt, ~50 min) and both HTP models
+# (How the humanoid itself was trained: checkpoints/README.md.) Outputs in out/.
 set -euo pipefail
 cd "$(dirname "$0")"
 PY=${PYTHON:-python}

@@ -3,7 +3,7 @@
 # the final tables to $RESULTS (default out/results/, so that no run changes a tracked file;
 # RESULTS=results writes the committed copies and splices them into README.md).
 #   bash run_tables.sh humanoid   the committed humanoid on the four test case files (generated paths,
-#                                 ETH/UCY test futures, standing, x4 speed): success, falls, error (~4 min)
+#                                 the ETH/UCY test recordings, standing, x4 speed): success, falls, error (~5 min)
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
 #   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error beside the K = 1 sweep,
 #                                 and which of the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
@@ -63,11 +63,12 @@ results_dir() {   # an experiment (TAG set) keeps its tables in out/tables/
     if [ -n "$TAG" ]; then echo out/tables; else echo "$RESULTS"; fi
 }
 
-humanoid() {   # the humanoid's table: the four test case files of checkpoints/README.md
+humanoid() {   # the humanoid's table: the four test case files of checkpoints/README.md (real futures:
+               # the test recordings of common/cases.py RECORDING_ROLES, per recording too)
     local d=out/tables/humanoid files=() c
     mkdir -p $d
     $PY evaluate.py cases --source generator --n 200 --seed 101 --out $d/cases_generator.npz
-    $PY evaluate.py cases --source eth_ucy --data "$ETH_UCY" --max-per-scene 150 --seed 102 --out $d/cases_eth_ucy_test.npz
+    $PY evaluate.py cases --source eth_ucy --data "$ETH_UCY" --role test --max-per-scene 150 --seed 102 --out $d/cases_eth_ucy_test.npz
     $PY evaluate.py cases --source generator --n 100 --speed-min 0 --speed-max 0.2 --seed 103 --out $d/cases_standing.npz
     $PY evaluate.py cases --source generator --n 100 --seed 104 --scale 4 --out $d/cases_fast4x.npz
     for c in generator eth_ucy_test standing fast4x; do
@@ -80,7 +81,7 @@ humanoid() {   # the humanoid's table: the four test case files of checkpoints/R
     cp $d/loco_generator.npz.film.png "$RESULTS/figures/humanoid_generator_film.png"
     cp $d/loco_standing.npz.film.png "$RESULTS/figures/humanoid_standing_film.png"
     $PY evaluate.py table --kind locomotion --row-label "case file" --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
-        --names "[generated paths 0.3-2 m/s, ETH/UCY test futures, standing (< 0.2 m/s), x4 speed]" \
+        --names "[generated paths 0.3-2 m/s, ETH/UCY test recordings, standing (< 0.2 m/s), x4 speed]" \
         --out "$RESULTS/humanoid.md" --title "checkpoints/locomotion.pt, 4.8 s rollouts (success: no fall and mean error <= 0.3 m)"
 }
 

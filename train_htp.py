@@ -81,7 +81,9 @@ class Config:
     p_frame: float = 0.1             # ... a frame ...
     p_location: float = 0.1          # ... an observed location
     rotate: bool = True              # random rotation of each training scene about the vertical
-    epochs: int = 60                 # passes over the training windows
+    epochs: int = 60                 # passes over the training windows (at most, with patience)
+    patience: int = 0                # early stopping: stop when the validation metric has not improved
+                                     # for this many epochs (0 = train all epochs)
     batch: int = 64                  # windows per step
     lr: float = 1e-4                 # Adam learning rate (the seed's)
     grad_clip: float = 1.0           # gradient norm clip
@@ -214,7 +216,7 @@ def train(cfg):
     model = build_model(model_cfg).to(device)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     gen = torch.Generator().manual_seed(cfg.seed)
-    start, best, best_state, rows = 0, float("inf"), None, []
+    start, best, best_state, rows, best_epoch, stopped = 0, float("inf"), None, [], 0, False
     resume_path = cfg.out + ".resume.pt"
     if cfg.resume and os.path.exists(resume_path):
         ck = load_torch(resume_path)
@@ -226,6 +228,8 @@ def train(cfg):
         model.load_state_dict(ck["model"]); opt.load_state_dict(ck["opt"])
         gen.set_state(ck["gen"]); torch.set_rng_state(ck["torch_rng"])
         start, best, best_state, rows = ck["epoch"], ck["best"], ck["best_state"], ck["rows"]
+        best_epoch = ck.get("best_epoch", start)          # (older files: patience counts from the resume)
+        stopped = cfg.patience > 0 and start - best_epoch >= cfg.patience   # with this run's patience
         if rank == 0:
             print(f"train_htp: resuming {resume_path} at epoch {start}")
     net = torch.nn.parallel.DistributedDataParallel(model) if world > 1 else model
@@ -233,7 +237,7 @@ def train(cfg):
     n = len(w["train"]["obs"])
     header = ["epoch", "loss", "L_T", "L_E", "L_E_saturated", "val_ADE", "val_FDE", "val_minADE", "val_minFDE",
               "val_score", "seconds"]
-    bar = tqdm(range(start, cfg.epochs), desc=f"HTP alpha={cfg.alpha:g} seed={cfg.seed}",
+    bar = tqdm(range(start, start if stopped else cfg.epochs), desc=f"HTP alpha={cfg.alpha:g} seed={cfg.seed}",
                disable=rank != 0, initial=start, total=cfg.epochs)
     for epoch in bar:
         t0 = time.time()
@@ -258,7 +262,9 @@ def train(cfg):
         val = split_metrics(model, w["val"], model_cfg, locoval)[0]
         key = val[selection_metric(cfg)]
         if key < best:
-            best, best_state = key, {k: v.detach().cpu().clone() for k, v in model.state_dict().items()}
+            best, best_epoch = key, epoch + 1
+            best_state = {k: v.detach().cpu().clone() for k, v in model.state_dict().items()}
+        stopped = cfg.patience > 0 and epoch + 1 - best_epoch >= cfg.patience   # no gain for `patience` epochs
         rows.append([epoch + 1, *[round(float(x), 5) for x in sums / len(batches)],
                      *[round(val[k], 5) for k in ("ADE", "FDE", "minADE", "minFDE")], round(val.get("score", float("nan")), 5),
                      round(time.time() - t0, 2)])
@@ -267,13 +273,15 @@ def train(cfg):
         if rank == 0:
             atomic_torch_save({"kind": "htp_resume", "model": model.state_dict(), "opt": opt.state_dict(),
                                "gen": gen.get_state(), "torch_rng": torch.get_rng_state(), "epoch": epoch + 1,
-                               "best": best, "best_state": best_state, "rows": rows,
-                               "locoval_sha": locoval_sha}, resume_path)
+                               "best": best, "best_state": best_state, "rows": rows, "best_epoch": best_epoch,
+                               "stopped": stopped, "locoval_sha": locoval_sha}, resume_path)
             buf = io.StringIO(); csv.writer(buf).writerows([header, *rows])
             atomic_write_text(cfg.out + ".csv", buf.getvalue())
+        if stopped:
+            break
     if rank == 0:
         atomic_torch_save({"kind": "htp", "config": dataclasses.asdict(model_cfg), "model": best_state,
-                           "best_val": best, "epochs": cfg.epochs, "locoval": cfg.locoval,
+                           "best_val": best, "best_epoch": best_epoch, "epochs": len(rows), "locoval": cfg.locoval,
                            "locoval_sha": locoval_sha}, cfg.out)
         save_config(cfg, cfg.out)
     model.load_state_dict(best_state)
@@ -317,7 +325,8 @@ def sweep_table(cfg, runs):
     ms = lambda v: "—" if np.isnan(v).all() else f"{np.nanmean(v):.3f} ± {np.nanstd(v):.3f}"
     lines = [f"Test split of `{cfg.data}`, K = {cfg.heads}, obs {cfg.obs_frames or cfg.obs_len} frames, "
              + (f"training windows of {cfg.train_people} train-split people (draw {cfg.train_people_seed}), " if cfg.train_people else "")
-             + f"{cfg.epochs} epochs, seeds {list(cfg.seeds)} (mean ± std over seeds).", "",
+             + (f"up to {cfg.epochs} epochs (stopped {cfg.patience} epochs after the best validation), " if cfg.patience
+                else f"{cfg.epochs} epochs, ") + f"seeds {list(cfg.seeds)} (mean ± std over seeds).", "",
              "| alpha | " + " | ".join(k.replace("score", "mean LocoVal score") for k in keys) + f" | validation {val_key} |",
              "|" + " --- |" * (len(keys) + 2)]
     for a in cfg.alphas:

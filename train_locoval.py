@@ -34,7 +34,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from common.cases import CasesConfig, build_cases, check_cases
+from common.cases import RECORDING_ROLES, CasesConfig, build_cases, check_cases, role_futures
 from common.config import load_config, save_config
 from common.humanoid import InitialStates
 from common.io import DataError, atomic_save_npz, atomic_torch_save, atomic_write_text, file_digest, read_npz, seed_everything
@@ -45,7 +45,7 @@ from common.rollouts import rollout_cases
 from common.schema import load
 from common.kinematics import axis_rotation
 from common.skeletons import heading_aligned
-from common.trajectories import FPS, POINTS, GeneratorConfig, generate, rotate_xy
+from common.trajectories import FPS, POINTS, GeneratorConfig, generate, rotate_xy, sideways, zigzag
 from common.windows import real_futures
 
 
@@ -55,6 +55,8 @@ class Config:
     cache: str = "out/locoval_pairs.npz"  # labelled pairs, reused while policy and settings match
     out_dir: str = "out/locoval"     # folder of locoval_<variant>.pt, the report and figures
     variants: tuple = VARIANTS       # inputs: traj (tau_f), traj_vel (+ v_root0), traj_vel_pose (+ j0)
+    label: str = "plausibility"      # the measured score learned: plausibility (the seed's) |
+                                     # velocity_plausibility (ours: x the velocity match; common/rollouts.py)
     n_pairs: int = 12000             # labelled pairs for training + validation
     n_test: int = 2000               # held-out pairs (other seed), never trained on
     p_real: float = 0.3              # share of tau_f from real_paths (when given)
@@ -63,6 +65,8 @@ class Config:
                                      # hard negatives an EmLoco-trained predictor would otherwise exploit
     p_dataset_pose: float = 0.5      # share of j0 from `poses` (when given)
     real_paths: tuple = ()           # tracks/poses .npz files or ETH/UCY folders/files (train split)
+    eth_ucy_train: bool = False      # also the futures of the ETH/UCY training recordings, whole
+                                     # (common/cases.py RECORDING_ROLES['train']), read from eth_ucy
     hard_cases: tuple = ()           # case files (e.g. an EmLoco predictor's train-split heads,
                                      # `evaluate.py cases --source predictions`): labelled by
                                      # rollouts too (cached per file) and added to the training
@@ -77,8 +81,9 @@ class Config:
     epochs: int = 150                # passes over the training pairs
     batch: int = 256                 # pairs per step
     val_fraction: float = 0.1        # share of the n_pairs kept for validation (best epoch)
-    eth_ucy: str = ""                # ETH/UCY root: score real test futures vs impossible edits
-    eth_scenes: tuple = ("hotel", "univ", "zara1", "zara2")   # eth: its time axis is off (README)
+    eth_ucy: str = ""                # ETH/UCY root: score real futures vs impossible edits (report)
+    eth_role: str = "val"            # ... of the recordings with this role (RECORDING_ROLES): val
+                                     # while choosing, test once for the final report
     seed: int = 0                    # random seed (pairs, rollouts, initialisation)
 
 
@@ -115,23 +120,12 @@ def sample_pairs(n, rng, cfg, states, real=None, poses=None):
             np.array(out["source"]))
 
 
-ZIGZAG = np.where(np.arange(POINTS) % 2, 1.0, -1.0) * (np.arange(POINTS) > 0)   # 0, +1, -1, +1, ...
-
-
-def zigzag(traj, side, amplitude=1.0):
-    """traj (..., 13, 2) offset sideways by +-amplitude [m] at alternate points (0.4 s apart), along
-    the unit vector side (..., 2): no walker can follow it."""
-    return traj + amplitude * ZIGZAG[:, None] * side[..., None, :]
-
-
 def jagged(tr, rng):
     """A path (13, 2) made jagged one of three ways (labelled by rollouts like any other pair):
     alternating sideways offsets of 0.3-2 m, per-point jitter of 0.2-1 m, or 2-4 times its speed."""
     kind = rng.integers(3)
-    d = tr[-1] - tr[0]
-    side = np.array([-d[1], d[0]]) / (np.linalg.norm(d) + 1e-9) if np.linalg.norm(d) > 0.1 else np.array([0.0, 1.0])
     if kind == 0:
-        return zigzag(tr, side, rng.uniform(0.3, 2.0))
+        return zigzag(tr, sideways(tr), rng.uniform(0.3, 2.0))
     if kind == 1:
         return tr + np.r_[np.zeros((1, 2)), rng.normal(0, rng.uniform(0.2, 1.0), (POINTS - 1, 2))]
     return tr[:1] + rng.uniform(2, 4) * (tr - tr[:1])
@@ -158,16 +152,12 @@ def label_prefix(variant):
     return "" if variant == "traj_vel_pose" else "nopose_"
 
 
-def nopose_labels(cfg, traj, vel, seed):
-    """Labels of rollouts from the pose-less start, keys prefixed `nopose_`."""
-    free = rollout_cases(cfg.policy, traj, vel, None, cfg.workers, seed)
-    return {f"nopose_{k}": v for k, v in free.items()}
-
-
 def rollout_labels(cfg, traj, vel, pose, seed):
-    """Both label sets of pairs: rollouts started from j0 and from the pose-less start."""
-    return {**rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed),
-            **nopose_labels(cfg, traj, vel, seed)}
+    """Both label sets of pairs: rollouts started from j0 and (keys prefixed `nopose_`) from the
+    pose-less start."""
+    labels = rollout_cases(cfg.policy, traj, vel, pose, cfg.workers, seed)
+    free = rollout_cases(cfg.policy, traj, vel, None, cfg.workers, seed)
+    return {**labels, **{f"nopose_{k}": v for k, v in free.items()}}
 
 
 def splits(cfg):
@@ -175,32 +165,37 @@ def splits(cfg):
     return (("train", cfg.n_pairs, cfg.seed), ("test", cfg.n_test, cfg.seed + 1_000_000))
 
 
+LABELS = ("plausibility", "velocity_plausibility")   # the measured scores a LocoVal can learn
+SAMPLING = ("n_pairs", "n_test", "p_real", "p_unaligned", "p_jagged", "p_dataset_pose", "real_paths",
+            "eth_ucy_train", "poses", "seed")     # the settings the pairs are drawn with (cache check; the
+                                                  # files are named, not hashed: a remade file is not seen)
+
+
 def build_cache(cfg):
-    """Sample and label the training and held-out pairs, or reuse the cache if it matches (a cache
-    of an older version without the `nopose_` labels gets only those added)."""
+    """Sample and label the training and held-out pairs, or reuse the cache if the same policy
+    labelled it from pairs drawn with the same settings."""
     pid = policy_id(cfg.policy)
+    sampling = json.dumps({k: getattr(cfg, k) for k in SAMPLING + ("eth_ucy",) * cfg.eth_ucy_train}, sort_keys=True)
     if os.path.exists(cfg.cache):
         data = read_npz(cfg.cache)
-        if same_policy(data.get("policy"), pid) and len(data["train_traj"]) == cfg.n_pairs \
-                and len(data["test_traj"]) == cfg.n_test:
-            if "train_nopose_plausibility" not in data:
-                print(f"train_locoval: adding the pose-less starts' labels to {cfg.cache}")
-                for name, _, seed in splits(cfg):
-                    free = nopose_labels(cfg, data[f"{name}_traj"], data[f"{name}_vel"], seed)
-                    data.update({f"{name}_{k}": v for k, v in free.items()})
-                atomic_save_npz(cfg.cache, **data)
+        labelled = all(f"{s}_{p}{k}" in data for s in ("train", "test") for p in ("", "nopose_") for k in LABELS)
+        if same_policy(data.get("policy"), pid) and str(data.get("sampling")) == sampling and labelled:
             print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
             return data
-        print(f"train_locoval: {cfg.cache} was made with another policy or size: relabelling")
-    real = poses = None
-    if cfg.real_paths:
-        real = real_futures(cfg.real_paths, POINTS)
+        print(f"train_locoval: {cfg.cache} was labelled by {data.get('policy')} with other pair settings "
+              f"or another policy than {pid}: relabelling")
+    real = [real_futures(cfg.real_paths, POINTS)] if cfg.real_paths else []
+    poses = None
+    if cfg.eth_ucy_train:
+        t = role_futures(cfg.eth_ucy, "train")["trajectory"]         # (N, 13, 2)
+        real.append(t - t[:, :1])
+    real = np.concatenate(real) if real else None
     if cfg.poses:
         d = load(cfg.poses, "poses")
         keep = d["pose_valid"] & (d["split"] == "train")
         poses = heading_aligned(d["pose"][keep].astype(np.float64))
     states = InitialStates()
-    data = {"policy": np.asarray(pid)}
+    data = {"policy": np.asarray(pid), "sampling": np.asarray(sampling)}
     for name, n, seed in splits(cfg):
         rng = np.random.default_rng(seed)
         traj, vel, pose, source = sample_pairs(n, rng, cfg, states, real, poses)
@@ -220,7 +215,7 @@ def label_hard_cases(cfg, path, policy):
     digest = hashlib.sha256(b"".join(np.ascontiguousarray(a, np.float64).tobytes() for a in (traj, vel, pose)))
     cache = f"{os.path.splitext(cfg.cache)[0]}_hard_{digest.hexdigest()[:16]}.npz"
     hard = read_npz(cache) if os.path.exists(cache) else {}
-    if not same_policy(hard.get("policy"), policy) or "nopose_plausibility" not in hard:
+    if not same_policy(hard.get("policy"), policy) or "nopose_velocity_plausibility" not in hard:
         hard = {"policy": np.asarray(policy), "traj": traj, "vel": vel, "pose": pose,
                 **rollout_labels(cfg, traj, vel, pose, cfg.seed + 2_000_000)}
         atomic_save_npz(cache, **hard)
@@ -262,7 +257,8 @@ def roc_auc(score, positive):
 
 def impossible_edits(traj, rng):
     """Physically impossible versions of real futures (N, 13, 2): x3 speed, a 3 m teleport, a
-    reversal at full speed half way, a +-1 m zigzag every 0.4 s."""
+    reversal at full speed half way, a +-1 m zigzag every 0.4 s (IMPOSSIBLE), and two subtler
+    ones an EmLoco predictor's heads drift to: a +-0.3 m zigzag (jitter) and x2 speed."""
     start, disp = traj[:, :1], traj - traj[:, :1]
     k = rng.integers(2, 11, size=len(traj))
     teleport = traj.copy()
@@ -271,44 +267,45 @@ def impossible_edits(traj, rng):
         teleport[i, j:] += 3.0 * np.array([np.cos(a), np.sin(a)])
     rev = traj.copy()
     rev[:, 7:] = traj[:, 6:7] - (traj[:, 7:] - traj[:, 6:7]) * 2
-    side = np.stack([-disp[:, -1, 1], disp[:, -1, 0]], -1)
-    side /= np.linalg.norm(side, axis=-1, keepdims=True) + 1e-9
-    return {"x3_speed": start + 3 * disp, "teleport": teleport, "reversal": rev, "zigzag": zigzag(traj, side)}
+    side = sideways(traj)
+    return {"x3_speed": start + 3 * disp, "teleport": teleport, "reversal": rev, "zigzag": zigzag(traj, side),
+            "zigzag_0.3m": zigzag(traj, side, 0.3), "x2_speed": start + 2 * disp}
+
+
+IMPOSSIBLE = ("x3_speed", "teleport", "reversal", "zigzag")     # the edits of the AUC 'all'
 
 
 def eth_edit_test(cfg, model):
-    """AUC of the LocoVal separating real ETH/UCY test futures from impossible edits of them."""
-    case_cfg = CasesConfig(source="eth_ucy", data=cfg.eth_ucy, scenes=cfg.eth_scenes,
-                                    max_per_scene=500, seed=cfg.seed)
+    """AUC of the LocoVal separating real ETH/UCY futures of the `eth_role` recordings from
+    impossible edits of them."""
+    case_cfg = CasesConfig(source="eth_ucy", data=cfg.eth_ucy, role=cfg.eth_role, max_per_scene=500, seed=cfg.seed)
     cases = build_cases(case_cfg)
     traj, vel = cases["trajectory"], cases["velocity"]
     moving = np.linalg.norm(traj[:, -1] - traj[:, 0], axis=-1) > 1.0     # edits of standing are moot
     traj, vel = traj[moving], vel[moving]
     score = lambda t, v: model(torch.as_tensor(t, dtype=torch.float32), torch.as_tensor(v, dtype=torch.float32)).detach().numpy()
     real = score(traj, vel)
-    out = {"real_futures": int(len(real)), "real_mean_score": float(real.mean()), "auc": {}}
-    fake_all = []
-    for name, t in impossible_edits(traj, np.random.default_rng(cfg.seed)).items():
-        fake = score(t, vel)
-        fake_all.append(fake)
-        out["auc"][name] = roc_auc(np.r_[real, fake], np.r_[np.ones(len(real), bool), np.zeros(len(fake), bool)])
-    fake = np.concatenate(fake_all)
-    out["auc"]["all"] = roc_auc(np.r_[real, fake], np.r_[np.ones(len(real), bool), np.zeros(len(fake), bool)])
+    out = {"real_futures": int(len(real)), "real_mean_score": float(real.mean()), "auc": {}, "mean_score": {}}
+    auc = lambda fake: roc_auc(np.r_[real, fake], np.r_[np.ones(len(real), bool), np.zeros(len(fake), bool)])
+    fakes = {name: score(t, vel) for name, t in impossible_edits(traj, np.random.default_rng(cfg.seed)).items()}
+    for name, fake in fakes.items():
+        out["auc"][name], out["mean_score"][name] = auc(fake), float(fake.mean())
+    out["auc"]["all"] = auc(np.concatenate([fakes[k] for k in IMPOSSIBLE]))
     return out
 
 
 # ---------------------------------------------------------------- training
-def tensors(data, split, variant, idx=None):
-    """A split's inputs and the variant's label (as "plausibility")."""
+def tensors(data, split, variant, label="plausibility", idx=None):
+    """A split's inputs and the variant's label `label` (as "plausibility")."""
     t = {k: torch.as_tensor(data[f"{split}_{k}"], dtype=torch.float32) for k in ("traj", "vel", "pose")}
-    t["plausibility"] = torch.as_tensor(data[f"{split}_{label_prefix(variant)}plausibility"], dtype=torch.float32)
+    t["plausibility"] = torch.as_tensor(data[f"{split}_{label_prefix(variant)}{label}"], dtype=torch.float32)
     return t if idx is None else {k: v[idx] for k, v in t.items()}
 
 
 def train_variant(cfg, variant, data, train_idx, val_idx):
     torch.manual_seed(cfg.seed)
     model = LocoVal(variant, cfg.hidden)
-    tr, va = tensors(data, "train", variant, train_idx), tensors(data, "train", variant, val_idx)
+    tr, va = (tensors(data, "train", variant, cfg.label, idx) for idx in (train_idx, val_idx))
     with torch.no_grad():
         f = model.features(tr["traj"], tr["vel"], tr["pose"])
         model.mean.copy_(f.mean(0)); model.std.copy_(f.std(0).clamp_min(1e-3))
@@ -347,7 +344,7 @@ def figures(cfg, models, data, states):
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
     bins = range(len(SCORE_BINS) - 1)
     for variant, model in models.items():
-        p, y = predict(model, data, "test"), data[f"test_{label_prefix(variant)}plausibility"]
+        p, y = predict(model, data, "test"), data[f"test_{label_prefix(variant)}{cfg.label}"]
         k = score_bin(p)
         xs = [p[k == b].mean() for b in bins if (k == b).any()]
         ys = [y[k == b].mean() for b in bins if (k == b).any()]
@@ -392,6 +389,10 @@ def main(argv=None):
     seed_everything(cfg.seed)
     if cfg.ensemble < 1:
         raise DataError(f"ensemble {cfg.ensemble}: needs at least one network per variant")
+    if cfg.label not in LABELS:
+        raise DataError(f"label '{cfg.label}': expected one of {list(LABELS)}")
+    if cfg.eth_ucy and cfg.eth_role not in RECORDING_ROLES:
+        raise DataError(f"eth_role '{cfg.eth_role}': expected one of {list(RECORDING_ROLES)}")
     bad = set(cfg.variants) - set(VARIANTS)
     if bad:
         raise DataError(f"unknown LocoVal variant(s) {sorted(bad)}; known: {list(VARIANTS)}")
@@ -404,12 +405,12 @@ def main(argv=None):
         val_mask[rng.choice(idx, max(1, int(cfg.val_fraction * len(idx))), replace=False)] = True
     train_idx, val_idx = np.flatnonzero(~val_mask), np.flatnonzero(val_mask)
     os.makedirs(cfg.out_dir, exist_ok=True)
-    report = {"policy": str(data["policy"]), "pairs": int(len(source)), "test_pairs": int(len(data["test_traj"])),
+    report = {"policy": str(data["policy"]), "label": cfg.label, "pairs": int(len(source)), "test_pairs": int(len(data["test_traj"])),
               "label_success_rate": float(data["train_success"].mean()),
               "nopose_label_success_rate": float(data["train_nopose_success"].mean()), "variants": {}}
     models = {}
     for variant in cfg.variants:
-        y, success = (data[f"test_{label_prefix(variant)}{k}"] for k in ("plausibility", "success"))
+        y, success = (data[f"test_{label_prefix(variant)}{k}"] for k in (cfg.label, "success"))
         if cfg.ensemble == 1:
             model, best, rows = train_variant(cfg, variant, data, train_idx, val_idx)
             weights, header = {"model": model.state_dict()}, "epoch,train_bce,val_bce"
@@ -420,7 +421,7 @@ def main(argv=None):
                                                        data, train_idx, val_idx)
                 members.append(member); rows += [f"{i},{r}" for r in member_rows]
             model = LocoValEnsemble(members).eval()
-            va = tensors(data, "train", variant, val_idx)
+            va = tensors(data, "train", variant, cfg.label, val_idx)
             with torch.no_grad():
                 best = torch.nn.functional.binary_cross_entropy(
                     model(va["traj"], va["vel"], va["pose"]), va["plausibility"]).item()
@@ -438,9 +439,9 @@ def main(argv=None):
         print(f"  {variant}: held-out Spearman {m['test_spearman']:.3f}, AUC(success) "
               f"{m['test_auc_success']:.3f}, MAE {m['test_mae']:.3f} -> {path}")
     if cfg.eth_ucy and "traj_vel" in models:
-        report["eth_ucy_real_vs_impossible"] = eth_edit_test(cfg, models["traj_vel"])
+        report["eth_ucy_real_vs_impossible"] = {"role": cfg.eth_role, **eth_edit_test(cfg, models["traj_vel"])}
         e = report["eth_ucy_real_vs_impossible"]
-        print(f"  ETH/UCY test futures vs impossible edits (traj_vel): AUC {e['auc']['all']:.3f}, "
+        print(f"  ETH/UCY {cfg.eth_role} futures vs impossible edits (traj_vel): AUC {e['auc']['all']:.3f}, "
               f"real mean score {e['real_mean_score']:.3f}")
     figures(cfg, models, data, InitialStates())
     atomic_write_text(os.path.join(cfg.out_dir, "locoval_report.json"), json.dumps(report, indent=1))
@@ -450,7 +451,7 @@ def main(argv=None):
 
 def report_markdown(report):
     n_test, succ, free = report["test_pairs"], report["label_success_rate"], report["nopose_label_success_rate"]
-    lines = [f"{report['pairs']:,} labelled pairs by `{os.path.relpath(report['policy'].split()[0])}` "
+    lines = [f"{report['pairs']:,} pairs labelled ({report['label']}) by `{os.path.relpath(report['policy'].split()[0])}` "
              f"({' '.join(report['policy'].split()[1:])}); {n_test:,} held-out pairs of another seed. The pose "
              f"variant learns the rollouts from j0 (success rate {100 * succ:.2f} %), the others the rollouts "
              f"from the pose-less start (success rate {100 * free:.2f} %).", "",
@@ -460,9 +461,11 @@ def report_markdown(report):
         lines.append(f"| {v} | {m['test_spearman']:.3f} | {m['test_auc_success']:.3f} | {m['test_mae']:.3f} | {m['val_bce']:.4f} |")
     e = report.get("eth_ucy_real_vs_impossible")
     if e:
-        lines += ["", f"ETH/UCY test futures (hotel, univ, zara1, zara2; {e['real_futures']:,} moving > 1 m) vs impossible "
+        lines += ["", f"ETH/UCY futures of the {e['role']} recordings ({', '.join(RECORDING_ROLES[e['role']])}; up to 500 "
+                  f"each, {e['real_futures']:,} moving > 1 m) vs impossible "
                   f"edits, traj_vel variant: real futures' mean score {e['real_mean_score']:.3f}; ROC AUC "
-                  + ", ".join(f"{k} {v:.3f}" for k, v in e["auc"].items()) + "."]
+                  + ", ".join(f"{k} {v:.3f}" for k, v in e["auc"].items()) + " ('all': the first four); mean score "
+                  + ", ".join(f"{k} {v:.3f}" for k, v in e["mean_score"].items()) + "."]
     return "\n".join(lines) + "\n"
 
 

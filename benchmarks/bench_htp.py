@@ -2,7 +2,7 @@
 and inference latency per sample, side by side in one run, on the demo windows; then the peak
 memory (max RSS) of each stage, each run as its own process on the demo data.
 
-    python benchmarks/bench_htp.py [--data out/demo_poses_filtered.npz] [--steps 20] [--no-memory]
+    python benchmarks/bench_htp.py [--data out/demo_poses_filtered.npz] [--eth-ucy DIR] [--steps 20] [--no-memory]
 """
 import argparse
 import os
@@ -16,26 +16,43 @@ import torch
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, REPO)
+import common.htp  # noqa: E402
 import train_htp  # noqa: E402
 from common.htp import HTPModel, load_windows, make_inputs  # noqa: E402
 from common.locoval import load_locoval  # noqa: E402
 
+FIRST_TOKEN = common.htp.first_token
 
-def training_rate(w, heads, locoval, steps, batch=64):
+
+def training_rate(w, obs_len, heads, locoval, steps, batch, plain=False):
+    """Training samples/s of the train_htp.py step on windows w. plain: the encoders' last layers
+    computed for every token (common/htp.py first_token_plain, the code before issue 34)."""
+    common.htp.first_token = common.htp.first_token_plain if plain else FIRST_TOKEN
+    try:
+        return _rate(w, obs_len, heads, locoval, steps, batch)
+    finally:
+        common.htp.first_token = FIRST_TOKEN
+
+
+def _rate(w, obs_len, heads, locoval, steps, batch):
     torch.manual_seed(0)
-    model = HTPModel(9, 12, heads=heads)
+    model = HTPModel(obs_len, 12, heads=heads, dropout=0.0, use_pose="obs_pose" in w)
     opt = torch.optim.Adam(model.parameters(), lr=1e-4)
     cfg, gen = train_htp.Config(), torch.Generator().manual_seed(0)
-    idx = [np.arange(i * batch, (i + 1) * batch) % len(w["obs"]) for i in range(steps + 2)]
+    order = np.random.default_rng(0).permutation(len(w["obs"]))
+    idx = [order[np.arange(i * batch, (i + 1) * batch) % len(order)] for i in range(steps + 2)]
     for k, ix in enumerate(idx):
         if k == 2:                                                   # two warm-up steps
             t0 = time.perf_counter()
-        inp = make_inputs(w, ix, 9)
+        inp = make_inputs(w, ix, obs_len)
+        inp = train_htp.rotate_inputs(inp, torch.rand(len(ix), generator=gen) * 2 * np.pi)
         pred = model(inp, train_htp.training_masks(inp, cfg, gen))
         loss = train_htp.displacement_loss(pred, inp["gt"], "min")
         if locoval is not None:
             loss = loss + train_htp.emloco_loss(locoval, inp, pred, 2.5)[0]
-        opt.zero_grad(); loss.backward(); opt.step()
+        opt.zero_grad(); loss.backward()
+        torch.nn.utils.clip_grad_norm_(model.parameters(), 1.0)
+        opt.step()
     return steps * batch / (time.perf_counter() - t0)
 
 
@@ -54,23 +71,32 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--data", default=os.path.join(REPO, "out", "demo_poses_filtered.npz"))
     ap.add_argument("--locoval", default=os.path.join(REPO, "checkpoints", "locoval_traj_vel_pose.pt"))
+    ap.add_argument("--eth-ucy", default=os.path.join(REPO, "..", "shared", "data", "eth_ucy", "zara1"),
+                    help="a leave-one-out ETH/UCY folder for the ETH/UCY row (left out when absent)")
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--no-memory", action="store_true")
     a = ap.parse_args()
     if not os.path.exists(a.data):
         raise SystemExit(f"bench_htp: {a.data} not found: run bash run_all.sh first")
-    w = load_windows(a.data, "train", 9, 12, 2.5)
+    demo = load_windows(a.data, "train", 9, 12, 2.5)
     locoval = load_locoval(a.locoval)
-    print(f"HTP on {len(w['obs'])} demo windows (9 + 12 frames, poses, up to 8 neighbours), batch 64, "
-          f"{torch.get_num_threads()} threads:\n")
-    print("| setting | training samples/s | ratio |")
-    print("| --- | --- | --- |")
-    base = None
-    for heads in (1, 20):
-        for name, lv in (("L_T", None), ("L_T + alpha L_E", locoval)):
-            r = training_rate(w, heads, lv, a.steps)
-            base = base or r
-            print(f"| K = {heads}, {name} | {r:.0f} | {r / base:.2f} |")
+    print(f"HTP training step (train_htp.py: inputs, rotation, masks, forward, L_T (+ alpha L_E), backward, "
+          f"clip, Adam), {torch.get_num_threads()} threads; old = every token through the encoders' last layers, "
+          f"new = the first token only there (common/htp.py first_token), same weights and outputs:\n")
+    print("| data, setting | old samples/s | new samples/s | new / old |")
+    print("| --- | --- | --- | --- |")
+    runs = [(f"demo ({len(demo['obs'])} windows, 9 + 12, poses), batch 64, K = {k}, {name}", demo, 9, k, lv, 64)
+            for k in (1, 20) for name, lv in (("L_T", None), ("L_T + alpha L_E", locoval))]
+    if os.path.isdir(a.eth_ucy):
+        eth = load_windows(a.eth_ucy, "train", 8, 12, 2.5)
+        runs.append((f"ETH/UCY {os.path.basename(a.eth_ucy)} ({len(eth['obs'])} windows, 8 + 12, no poses), "
+                     "batch 128, K = 20, L_T (configs/htp_eth_ucy.yaml)", eth, 8, 20, None, 128))
+    else:
+        print(f"(no {a.eth_ucy}: the ETH/UCY row is left out)")
+    for name, w, obs_len, heads, lv, batch in runs:
+        old, new = (training_rate(w, obs_len, heads, lv, a.steps, batch, plain) for plain in (True, False))
+        print(f"| {name} | {old:.0f} | {new:.0f} | {new / old:.2f} |")
+    w = demo
     print("\n| inference | ms per sample (batch 1) | ms per sample (batch 256) |")
     print("| --- | --- | --- |")
     for heads in (1, 20):

@@ -1,10 +1,11 @@
-policy: checkpoints/locomotion_v6.pt
-cache: out/locoval_pairs_v6.npz
-out_dir: out/locoval_v6
+policy: checkpoints/locomotion.pt
+cache: out/locoval_pairs.npz
+out_dir: out/locoval_test
 variants:
 - traj
 - traj_vel
 - traj_vel_pose
+label: plausibility
 n_pairs: 12000
 n_test: 2000
 p_real: 0.3
@@ -13,8 +14,7 @@ p_jagged: 0.0
 p_dataset_pose: 0.5
 real_paths:
 - demo/demo_tracks.npz
-- ../shared/data/eth_ucy/zara1/train/crowds_zara03_train.txt
-- ../shared/data/eth_ucy/zara1/train/uni_examples_train.txt
+eth_ucy_train: true
 hard_cases: []
 poses: out/demo_poses_filtered.npz
 workers: 0
@@ -28,9 +28,5 @@ epochs: 150
 batch: 256
 val_fraction: 0.1
 eth_ucy: ../shared/data/eth_ucy
-eth_scenes:
-- hotel
-- univ
-- zara1
-- zara2
+eth_role: test
 seed: 0

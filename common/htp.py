@@ -90,6 +90,32 @@ def _encoder(d_model, heads, layers, dropout):
     return nn.TransformerEncoder(layer, layers, enable_nested_tensor=False)
 
 
+def first_token_plain(encoder, x, mask):
+    """The plain computation of first_token: every layer for every token, the first token kept."""
+    return encoder(x, src_key_padding_mask=mask)[:, 0]
+
+
+def first_token(encoder, x, mask):
+    """encoder(x, src_key_padding_mask=mask)[:, 0], computed with the last layer for the first
+    token only: x (N, L, d), mask (N, L) True = left out -> (N, d).
+
+    Only the first token's output is used ([CLS] in the CMT, the primary in the social
+    transformer), and in the last layer no other token's output reaches it: there the other
+    tokens give keys and values only, so their queries, attention output, feed-forward and norms
+    are skipped. Post-norm layer (PyTorch's default):
+        h = norm1(x_0 + Attention(q = x_0; k, v = x)),  out = norm2(h + W2 relu(W1 h))
+    Equal to first_token_plain to float rounding (tests/test_htp.py); for two layers of 9 tokens
+    it does ~1.6x fewer multiply-adds (benchmarks/bench_htp.py: old vs new)."""
+    assert encoder.norm is None and not encoder.layers[-1].norm_first, "first_token: post-norm layers only"
+    for layer in encoder.layers[:-1]:
+        x = layer(x, src_key_padding_mask=mask)
+    last, q = encoder.layers[-1], x[:, :1]
+    a = last.self_attn(q, x, x, key_padding_mask=mask, need_weights=False)[0]
+    h = last.norm1(q + last.dropout1(a))
+    h = last.norm2(h + last.dropout2(last.linear2(last.dropout(last.activation(last.linear1(h))))))
+    return h[:, 0]
+
+
 class HTPModel(nn.Module):
     def __init__(self, obs_frames, pred_len, heads=1, d_model=64, layers=2, social_layers=2,
                  attn_heads=4, dropout=0.1, use_pose=True):
@@ -115,7 +141,7 @@ class HTPModel(nn.Module):
             joints = torch.cat([pose * seen, seen], -1).flatten(2)                         # (N, To, 96)
             tokens.append(self.pose_in(joints) + self.time_emb + self.mod_emb[1])
             masks.append(pose_mask.all(-1))
-        return self.cmt(torch.cat(tokens, 1), src_key_padding_mask=torch.cat(masks, 1))[:, 0]
+        return first_token(self.cmt, torch.cat(tokens, 1), torch.cat(masks, 1))
 
     def forward(self, inp, masks=None):
         """inp: make_inputs(...) dict; masks: validity_masks(inp) or training masks ->
@@ -131,7 +157,7 @@ class HTPModel(nn.Module):
             nb[present] = self.encode(inp["nb"][present], masks["nb"][present])
         people = torch.cat([primary[:, None] + self.role_emb[0], nb + self.role_emb[1]], 1)   # (B, 1 + M, d)
         absent = torch.cat([torch.zeros(B, 1, dtype=torch.bool, device=present.device), ~present], 1)
-        out = self.social(people, src_key_padding_mask=absent)[:, 0]
+        out = first_token(self.social, people, absent)
         return self.head(out).view(B, self.heads, self.pred_len, 2)
 
 

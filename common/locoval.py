@@ -16,11 +16,12 @@ Variants: 'traj' (tau_f only), 'traj_vel' (+ v_root0; for data without poses, e.
 networks of one variant) scores the mean of its members.
 """
 import math
+import os
 
 import torch
 from torch import nn
 
-from common.io import DataError, load_torch
+from common.io import DataError, file_digest, load_torch
 from common.nets import mlp
 from common.skeletons import body_facing
 from common.trajectories import HORIZON, POINTS, rotate
@@ -157,6 +158,20 @@ class LocoValEnsemble(nn.Module):
         return torch.stack([m.score(tau_f, v_root0, j0) for m in self.members]).mean(0)
 
     forward = score
+
+
+def labeller_mismatch(locoval_path, humanoid_path):
+    """'' when the LocoVal checkpoint was labelled by rollouts of the humanoid checkpoint
+    humanoid_path (the sha256 that train_locoval.py records as its `policy`), else a warning line:
+    its scores then describe another humanoid than the one evaluated beside it."""
+    recorded = str(load_torch(locoval_path).get("policy", ""))
+    if not os.path.isfile(humanoid_path):
+        return f"warning: {humanoid_path} not found: cannot check which humanoid labelled {locoval_path}"
+    digest = file_digest(humanoid_path)
+    if recorded.partition(" sha256:")[2].split()[:1] == [digest]:
+        return ""
+    return (f"warning: {locoval_path} was labelled by {recorded or 'an unrecorded humanoid'}, not by "
+            f"{humanoid_path} (sha256:{digest}): its scores describe another humanoid")
 
 
 def load_locoval(path, variant=None):

@@ -1,6 +1,6 @@
 """Metrics of a predictions file (evaluate.py metrics, train_htp.py): ADE/FDE over heads,
 minADE/minFDE, per-step error, chi-square of motion primitives, and with a LocoVal the
-plausibility, ADE per score bin and the LocoVal filter.
+plausibility, ADE per score bin and the LocoVal filter (the paper's rule, and optionally ours).
 
 Predictions file (npz): pred (N, K, T, 2), gt (N, T, 2), obs (N, To, 2), optional obs_pose
 (N, To, 24, 3), fps, optional ids (N,).
@@ -83,19 +83,35 @@ def chi_square(a, b, bins):
     return float(0.5 * ((p[m] - q[m]) ** 2 / (p[m] + q[m])).sum())
 
 
-def locoval_filter(scores, lambda_):
-    """Keep heads with score >= lambda_; where none passes, keep the best-scored head.
+# Filter rules. 'paper' (seed B.4): drop a head scoring below lambda_. 'median' (ours, not the
+# paper's; issue 34): drop a head scoring below lambda_ times the median score of its sample's
+# heads, i.e. clearly worse than the sample's typical head. The LocoVal scores whole samples low
+# (fast walkers, stops, turns: every head, the true future too), where the paper's rule drops all
+# heads and keeps one; ours only drops a sample's outliers, is unchanged by rescaling the scores,
+# and a few heads in the LocoVal's blind spot cannot move a median. For lambda_ <= 1 it keeps
+# every head the paper's rule keeps (median <= 1), its fallback head included.
+FILTER_RULES = ("paper", "median")
+
+
+def locoval_filter(scores, lambda_, rule="paper"):
+    """Keep heads with score >= the rule's threshold; where none passes, keep the best-scored head.
+        paper:  keep_k = s_k >= lambda_
+        median: keep_k = s_k >= lambda_ * median_j s_j       (ours; j over the sample's K heads)
     scores (N, K) -> keep (N, K) bool, fallback (N,) bool (the sample used the fallback)."""
-    keep = scores >= lambda_
+    if rule not in FILTER_RULES:
+        raise ValueError(f"unknown filter rule '{rule}'; known: {FILTER_RULES}")
+    threshold = lambda_ if rule == "paper" else lambda_ * np.median(scores, 1, keepdims=True)  # scalar or (N, 1)
+    keep = scores >= threshold
     fallback = ~keep.any(1)
     keep[fallback, np.argmax(scores[fallback], 1)] = True
     return keep, fallback
 
 
-def filter_report(pred, gt, scores, lambda_):
-    """Metrics with the filter at lambda_, and of the rejected heads: a fallback head is kept, so it
-    is neither counted nor summed among the rejected (the official code sums it without counting)."""
-    keep, fallback = locoval_filter(scores, lambda_)
+def filter_report(pred, gt, scores, lambda_, rule="paper"):
+    """Metrics with the filter (`rule`, FILTER_RULES) at lambda_, and of the rejected heads: a
+    fallback head is kept, so it is neither counted nor summed among the rejected (the official
+    code sums it without counting)."""
+    keep, fallback = locoval_filter(scores, lambda_, rule)
     ade, fde, _ = displacement(pred, gt)
     rejected = ~keep
     r = {"lambda": float(lambda_), **trajectory_metrics(pred, gt, keep),
@@ -122,9 +138,10 @@ def binned_ade(scores, ade, edges=SCORE_BINS):
              "ADE": float(a[k == b].mean()) if (k == b).any() else float("nan")} for b in range(len(edges) - 1)]
 
 
-def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0):
+def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="paper"):
     """(metrics, scores (N, K) or None) of a checked predictions dict; with a LocoVal checkpoint
-    the metrics include the plausibility, ADE per score bin and the filter at each lambda_.
+    the metrics include the plausibility, ADE per score bin and the paper's filter at each lambda_
+    (`filter`), and with filter_rule another rule (FILTER_RULES) beside it (`filter_<rule>`).
     Displacement metrics do not depend on time; motion primitives and the LocoVal do: with
     `true_fps` they use the real time axis (the `eth` scene: 12 rows are 2.88 s, not 4.8 s; the
     LocoVal continues paths shorter than its 4.8 s at their last velocity)."""
@@ -146,5 +163,7 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0):
         out["plausibility_mean"] = float(scores.mean())
         out["ade_by_plausibility"] = binned_ade(scores, ade)
         out["filter"] = [filter_report(pred, gt, scores, lam) for lam in lambdas]
+        if filter_rule != "paper":                            # ours, reported beside the paper's
+            out[f"filter_{filter_rule}"] = [filter_report(pred, gt, scores, lam, filter_rule) for lam in lambdas]
         return out, scores
     return out, None

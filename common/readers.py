@@ -29,6 +29,8 @@ from common.skeletons import (DEEPMIMIC_MOTION_DOFS, DEEPMIMIC_OFFSETS, DEEPMIMI
                               LAYOUTS)
 
 SPLITS = ("train", "val", "test")
+CAUSAL_SPLITS = ("val", "test")   # held-out splits: preprocessed causally, each frame from frames up to
+                                  # it only (convert_poses.py swap fix, filter_poses.py consistency filter)
 
 
 def make_tracks(person, frame, root, scene, split, fps, joint_format="none", joints=None,

@@ -11,7 +11,13 @@ heading and root velocity, and holds still. Per case:
     fell, time_to_fall (4.8 when it did not fall), mean_error, final_error  (root-to-target, m;
     over the steps before a fall), success = not fell and mean_error <= SUCCESS_RADIUS, and
     plausibility = (1 / S) sum_{s=1..S} exp(-2 d_s^2), with d_s := inf after a fall,
-the bounded measured score in [0, 1] the LocoVal learns (S = 144 control steps).
+the bounded measured score in [0, 1] the LocoVal learns (S = 144 control steps), and ours,
+    velocity_plausibility = plausibility * (1 / J) sum_{j=1..J} exp(-e_j^2 / (2 sigma_v^2)),
+    e_j = |(r_j - r_{j-1}) - (tau_j - tau_{j-1})| * 2.5 Hz  [m/s], sigma_v = VELOCITY_SIGMA,
+the mean velocity match over the path's J = 12 steps of 0.4 s (r_j: the root at t_j; a step not
+finished before a fall adds 0). The seed's score cannot see jitter: on a path that zig-zags
+sideways every 0.4 s the humanoid walks through the middle, close to every point; its velocity
+then misses the path's by metres per second.
 """
 import multiprocessing as mp
 import os
@@ -26,14 +32,16 @@ from common.trajectories import FPS, HORIZON, mean_speed
 
 SUCCESS_RADIUS = 0.3      # m: a rollout succeeds when it does not fall and its mean error is at most this
 CHUNK = 8                 # cases per worker task
+VELOCITY_SIGMA = 0.5      # m/s: the velocity error at which a step's velocity match is exp(-1/2)
 
 
 def rollout(env, policy, state, traj, record=None):
     """One deterministic 4.8 s rollout -> metrics dict; record(env, k), when given, is called after
     each control step k (evaluate.py's film)."""
     steps = int(round(HORIZON * CONTROL_HZ))
+    per_point = int(round(CONTROL_HZ / FPS))                      # 12 control steps per 0.4 s
     obs = env.reset(state, traj, FPS)
-    dists, fell = [], False
+    dists, fell, roots = [], False, [env.root_xy()]
     for k in range(steps):
         with torch.no_grad():
             a, _, _ = policy.act(torch.from_numpy(obs)[None], deterministic=True)
@@ -44,11 +52,17 @@ def rollout(env, policy, state, traj, record=None):
         if info["fell"]:
             fell = True
             break
+        if (k + 1) % per_point == 0:
+            roots.append(env.root_xy())                           # the root at t_j = 0.4 j s
     d = np.array(dists)                 # (steps until the fall or S,) root-to-target distance [m]
     # plausibility p = (1/S) sum_{s=1..S} exp(-2 d_s^2): the steps after a fall (d_s = inf) add 0
+    p = float(np.exp(-2 * d ** 2).sum() / steps)
+    r = np.array(roots)                 # (j + 1, 2): the steps finished before a fall
+    e = np.linalg.norm(np.diff(r, axis=0) - np.diff(traj[:len(r)], axis=0), axis=1) * FPS   # (j,) m/s
+    match = float(np.exp(-e ** 2 / (2 * VELOCITY_SIGMA ** 2)).sum() / (len(traj) - 1))
     return {"fell": fell, "time_to_fall": len(d) / CONTROL_HZ if fell else HORIZON,
             "mean_error": float(d.mean()), "final_error": float(d[-1]),
-            "plausibility": float(np.exp(-2 * d ** 2).sum() / steps)}
+            "plausibility": p, "velocity_plausibility": p * match}
 
 
 _worker = {}
@@ -125,4 +139,5 @@ def summary(out):
     """Rates and means of a rollout_cases output."""
     return {"cases": int(len(out["fell"])), "success_rate": float(out["success"].mean()),
             "no_fall_rate": float(1 - out["fell"].mean()), "mean_error_m": float(out["mean_error"].mean()),
-            "mean_plausibility": float(out["plausibility"].mean())}
+            "mean_plausibility": float(out["plausibility"].mean()),
+            "mean_velocity_plausibility": float(out["velocity_plausibility"].mean())}

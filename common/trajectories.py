@@ -86,3 +86,20 @@ def heading_change(traj):
 
 def mean_speed(traj, fps=FPS):
     return float(np.linalg.norm(np.diff(traj, axis=0), axis=-1).sum() / ((len(traj) - 1) / fps))
+
+
+ZIGZAG = np.where(np.arange(POINTS) % 2, 1.0, -1.0) * (np.arange(POINTS) > 0)   # 0, +1, -1, +1, ...
+
+
+def sideways(traj):
+    """Unit vector (..., 2) across paths (..., 13, 2): the overall displacement turned by +90 deg;
+    (0, 1) for a path that moves under 0.1 m."""
+    d = traj[..., -1, :] - traj[..., 0, :]
+    n = np.linalg.norm(d, axis=-1, keepdims=True)
+    return np.where(n > 0.1, np.stack([-d[..., 1], d[..., 0]], -1) / np.maximum(n, 1e-9), np.array([0.0, 1.0]))
+
+
+def zigzag(traj, side, amplitude=1.0):
+    """traj (..., 13, 2) offset sideways by +-amplitude [m] at alternate points (0.4 s apart), along
+    the unit vector side (..., 2): no walker can follow it."""
+    return traj + amplitude * ZIGZAG[:, None] * side[..., None, :]

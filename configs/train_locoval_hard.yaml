@@ -1,4 +1,4 @@
-# Experiment (not the committed checkpoints): the jagged-path LocoVal plus hard negatives mined
+# Experiment (not the committed checkpoints; labelled by locomotion_v6.pt as before issue 33): the jagged-path LocoVal plus hard negatives mined
 # from EmLoco predictors trained against the previous LocoVal (their train-split heads, labelled by
 # rollouts of the same humanoid): the hard-negative loop of `bash run_tables.sh demo_exploit`,
 # which passes --hard-cases (one file per round so far) and --out-dir out/locoval_hard<round>.

@@ -5,7 +5,7 @@ metrics:
 - out/tables/humanoid/loco_fast4x.npz.summary.json
 names:
 - generated paths 0.3-2 m/s
-- ETH/UCY test futures
+- ETH/UCY test recordings
 - standing (< 0.2 m/s)
 - x4 speed
 title: 'checkpoints/locomotion.pt, 4.8 s rollouts (success: no fall and mean error

@@ -6,7 +6,7 @@ from common.io import DataError, atomic_save_npz
 from common.kinematics import axis_rotation
 from common.readers import make_tracks
 from common.schema import load
-from common.skeletons import LR, SMPL24
+from common.skeletons import LR, SMPL24, map_to_smpl
 from conftest import shared
 from fixtures import smpl_to
 from test_readers import bvh_text
@@ -48,10 +48,11 @@ def test_fit_on_bvh_fixture_and_real_cmu(tmp_path):
     assert set(per_joint) == set(SMPL24) and per_joint["spine2"]["derived"]
 
 
-def test_swap_fix_finds_planted_swaps(tmp_path, walk_smpl):
-    # 4 cycles of the walk clip along +x, then turned to walk along a 60 deg heading
-    cyc = walk_smpl[:-1]
-    step = walk_smpl[-1, 0, :2] - walk_smpl[0, 0, :2]
+def _planted_walk(walk):
+    """4 cycles of the walk clip along +x, turned to a 60 deg heading, with 12 planted swaps
+    (whole body, legs, arms). Returns the swapped joints (T, 24, 3) and the planted frames."""
+    cyc = walk[:-1]
+    step = walk[-1, 0, :2] - walk[0, 0, :2]
     seq = np.concatenate([cyc + np.r_[k * step, 0] for k in range(4)])
     seq = seq @ axis_rotation("z", np.deg2rad(60)).T
     rng = np.random.default_rng(0)
@@ -61,12 +62,77 @@ def test_swap_fix_finds_planted_swaps(tmp_path, walk_smpl):
     for k, i in enumerate(planted):
         for l, r in groups[k % 3]:
             bad[i, [l, r]] = bad[i, [r, l]]
+    return bad, planted
+
+
+def test_swap_fix_finds_planted_swaps(tmp_path, walk_smpl):
+    bad, planted = _planted_walk(walk_smpl)
     path = tmp_path / "t.npz"
-    atomic_save_npz(path, **make_tracks(np.zeros(len(seq)), np.arange(len(seq)), seq[:, 0, :2], "s",
+    atomic_save_npz(path, **make_tracks(np.zeros(len(bad)), np.arange(len(bad)), bad[:, 0, :2], "s",
                                         "train", 30.0, "smpl24", bad))
     poses, report = _run(tmp_path, path, fit_iters=50)
     assert set(np.flatnonzero(poses["swap_fixed"])) == set(planted)
     assert report["swaps_fixed"] == 12
+
+
+def _fix(t, root, causal, direct=np.ones(24, bool)):
+    """fix_swaps on one person's track at 30 fps, on a copy; swapped (T,) bool."""
+    n = len(t)
+    return convert_poses.fix_swaps(t.copy(), np.zeros(n, int), np.arange(n), root, 30.0, direct,
+                                   1.0, 0.2, 0.1, causal)
+
+
+def test_causal_facing_labels_are_the_whole_track_rule_on_the_track_cut_there():
+    # random costs with gaps: the forward argmin at t = the backtracked labelling of frames <= t at t
+    rng = np.random.default_rng(0)
+    T = 40
+    unary, last = rng.uniform(0, 1, (T, 2)), rng.uniform(0, 1, (T, 2))
+    agree, same = rng.uniform(-1, 1, T), rng.random(T) > 0.1
+    causal = convert_poses.label_facing(unary, agree, same, 1.0, last)
+    plain = [convert_poses.label_facing(np.r_[unary[:t], last[t:t + 1]], agree[:t + 1], same[:t + 1], 1.0)[-1]
+             for t in range(T)]
+    assert np.array_equal(causal, plain)
+
+
+def test_causal_swap_fix_ignores_later_frames(walk_smpl):
+    """val/test: the decision at frame t stays when the frames after t change; the whole-track
+    rule (train) is the same as the causal one on the track cut at t, at t."""
+    bad, planted = _planted_walk(walk_smpl)
+    root = bad[:, 0, :2].astype(np.float64)
+    no_feet = np.ones(24, bool)
+    no_feet[list(LR["foot"])] = False                   # a source without feet: the walking cue only
+    for direct in (np.ones(24, bool), no_feet):
+        causal, plain = _fix(bad, root, True, direct), _fix(bad, root, False, direct)
+        assert np.array_equal(causal, [_fix(bad[:t + 1], root[:t + 1], False, direct)[t] for t in range(len(bad))])
+        plain_moved = 0
+        for t in range(3, len(bad) - 1, 5):
+            later, moved_root = bad.copy(), root.copy()
+            moved_root[t + 1:] = 2 * root[t] - root[t + 1:]   # walks back after t ...
+            assert np.array_equal(_fix(later, moved_root, True, direct)[:t + 1], causal[:t + 1])
+            plain_moved += (_fix(later, moved_root, False, direct)[:t + 1] != plain[:t + 1]).any()
+            for l, r in LR.values():                           # ... with its labels swapped
+                later[t + 1:, [l, r]] = later[t + 1:, [r, l]]
+            assert np.array_equal(_fix(later, moved_root, True, direct)[:t + 1], causal[:t + 1])
+        assert set(np.flatnonzero(causal)) == set(planted) or not direct.all()
+    assert plain_moved > 0                                     # the train rule looks ahead
+
+
+def test_convert_keeps_the_whole_track_rule_on_train_only(tmp_path, walk_smpl):
+    bad, _ = _planted_walk(walk_smpl)
+    n = len(bad)
+    root = bad[:, 0, :2].astype(np.float64)
+    root = np.r_[root[:n // 2], 2 * root[n // 2] - root[n // 2:]]    # walks back halfway
+    joints = smpl_to("h36m17", bad)                                  # no feet: the walking cue only
+    person = np.repeat([0, 1, 2], n)
+    path = tmp_path / "t.npz"
+    atomic_save_npz(path, **make_tracks(person, np.tile(np.arange(n), 3), np.tile(root, (3, 1)), "s",
+                                        np.array(["train", "val", "test"])[person], 30.0, "h36m17",
+                                        np.tile(joints, (3, 1, 1))))
+    poses, _ = _run(tmp_path, path, fit_iters=5)
+    target, direct = map_to_smpl(joints.astype(np.float64), "h36m17")
+    plain, causal = _fix(target, root, False, direct), _fix(target, root, True, direct)
+    assert not np.array_equal(plain, causal)
+    assert np.array_equal(poses["swap_fixed"], np.r_[plain, causal, causal])   # train, val, test
 
 
 # ---------------------------------------------------------------- bad input

@@ -42,6 +42,49 @@ def test_consistency_filter_finds_a_jittered_frame(walk_smpl):
     assert removed[17] and removed.sum() <= 2
 
 
+def _jittered(walk, frames=(9, 17, 26)):
+    d = _poses(walk, 1)
+    rng = np.random.default_rng(0)
+    for i in frames:
+        d["pose"][i] += rng.normal(0, 0.1, size=(24, 3)).astype(np.float32)
+    return d
+
+
+def test_causal_consistency_filter_ignores_later_frames(walk_smpl):
+    """val/test: the decision at frame t stays when the frames after t change (train's centred
+    window and whole-sequence z-score look ahead)."""
+    d = _jittered(walk_smpl)
+    pose, person, frame = d["pose"], d["person"], d["frame"]
+    causal = filter_poses.consistency_filter(pose, person, frame, 5, 2.0, 3, causal=True)
+    plain = filter_poses.consistency_filter(pose, person, frame, 5, 2.0, 3)
+    assert list(np.flatnonzero(causal)) == [9, 17, 26]
+    rng = np.random.default_rng(1)
+    plain_moved = 0
+    for t in range(len(pose) - 1):
+        later = pose.copy()
+        later[t + 1:] += rng.normal(0, 0.1, size=later[t + 1:].shape).astype(np.float32)
+        assert np.array_equal(filter_poses.consistency_filter(later, person, frame, 5, 2.0, 3, causal=True)[:t + 1],
+                              causal[:t + 1])
+        plain_moved += (filter_poses.consistency_filter(later, person, frame, 5, 2.0, 3)[:t + 1]
+                        != plain[:t + 1]).any()
+    assert plain_moved > 0
+
+
+def test_filter_keeps_the_whole_sequence_rule_on_train_only(tmp_path, walk_smpl):
+    d = _jittered(walk_smpl, frames=(4, 17, 26))        # frame 4: too early to judge causally
+    pose, person, frame = d["pose"], d["person"], d["frame"]
+    plain = filter_poses.consistency_filter(pose, person, frame, 5, 2.0, 3)
+    causal = filter_poses.consistency_filter(pose, person, frame, 5, 2.0, 3, causal=True)
+    assert plain[4] and not causal[4]
+    three = _poses(walk_smpl, 3)
+    three["pose"] = np.tile(pose, (3, 1, 1))
+    three["split"] = np.array(["train", "val", "test"])[three["person"]]
+    inp, out = tmp_path / "p.npz", tmp_path / "f.npz"
+    save(inp, three, "poses")
+    filter_poses.main(["--input", str(inp), "--out", str(out), "--filters", "[consistency]", "--figure", ""])
+    assert np.array_equal(load(out, "poses")["removed_consistency"], np.r_[plain, causal, causal])
+
+
 def test_action_filter_csv_json_and_report(tmp_path, walk_smpl, chdir_repo):
     d = _poses(walk_smpl, 2)
     inp = tmp_path / "p.npz"

@@ -79,6 +79,28 @@ def test_model_shapes(data, heads):
     assert model(inp).shape == (5, heads, 12, 2)
 
 
+@pytest.mark.parametrize("layers", [1, 2, 3])
+@pytest.mark.parametrize("mode", ["train", "eval"])
+def test_first_token_equals_the_full_encoder(layers, mode):
+    """The fast encoder (the last layer for the first token only) gives the plain encoder's first
+    output, and the same gradients, to float rounding, with masked tokens in every sequence."""
+    from common.htp import _encoder, first_token, first_token_plain
+    torch.manual_seed(0)
+    enc = getattr(_encoder(32, 4, layers, 0.0), mode)()
+    x = torch.randn(40, 9, 32, requires_grad=True)
+    mask = torch.rand(40, 9) < 0.3
+    mask[:, 0] = False                                           # the first token is never masked
+    outs, grads = [], []
+    for f in (first_token_plain, first_token):
+        y = f(enc, x, mask)                                      # (40, 32)
+        outs.append(y.detach())
+        grads.append(torch.autograd.grad((y * torch.linspace(-1, 1, 32)).sum(), [x, *enc.parameters()]))
+    assert outs[0].shape == (40, 32)
+    assert torch.allclose(outs[0], outs[1], atol=1e-5)
+    for a, b in zip(*grads):
+        assert torch.allclose(a, b, atol=1e-5)
+
+
 @pytest.mark.parametrize("level", ["p_modality", "p_keypoint", "p_frame", "p_location"])
 def test_each_masking_level_masks(data, level):
     w = load_windows(data, "train", 9, 12, 2.5)
@@ -212,6 +234,25 @@ def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
     other = _locoval(str(tmp_path / "other.pt"), "traj_vel")
     with pytest.raises(DataError, match="trained against another LocoVal"):
         train_htp.main(_args(part, data, epochs=6, alpha=0.5, locoval=other, heads=2, resume="true"))
+
+
+def test_early_stopping_with_patience_stops_and_stays_stopped(data, tmp_path, monkeypatch):
+    """patience p: training stops p epochs after the best validation epoch, keeps that epoch's
+    weights, and a resumed run stays stopped. The validation metric is scripted: best at epoch 2."""
+    script = iter([0.5, 0.4, 0.45, 0.41, 0.43, 0.3, 0.2, 0.1])
+    real = train_htp.split_metrics
+
+    def scripted(model, w, cfg, locoval=None):
+        out, pred, scores = real(model, w, cfg, locoval)
+        return {**out, "ADE": next(script)}, pred, scores
+    monkeypatch.setattr(train_htp, "split_metrics", scripted)
+    train_htp.main(_args(tmp_path, data, epochs=8, patience=3))
+    rows = list(csv.DictReader(open(tmp_path / "htp.pt.csv")))
+    assert [r["val_ADE"] for r in rows] == ["0.5", "0.4", "0.45", "0.41", "0.43"]   # 3 epochs without gain
+    ck = torch.load(tmp_path / "htp.pt", weights_only=False)
+    assert ck["best_epoch"] == 2 and ck["best_val"] == 0.4 and ck["epochs"] == 5
+    train_htp.main(_args(tmp_path, data, epochs=8, patience=3, resume="true"))     # a finished run
+    assert len(list(csv.DictReader(open(tmp_path / "htp.pt.csv")))) == 5
 
 
 def _md_rows(text):

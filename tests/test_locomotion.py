@@ -295,8 +295,12 @@ class _ScriptedEnv:
     """A stand-in for HumanoidEnv whose step k reports dist dists[k] and falls at step fall_at
     (0-based; None: never): the rollout record is what the test chose."""
 
-    def __init__(self, dists, fall_at=None):
+    def __init__(self, dists, fall_at=None, roots=lambda k: np.zeros(2)):
         self.dists, self.fall_at, self.steps, self.reset_with = list(dists), fall_at, 0, None
+        self.roots = roots                  # the root's ground position after k control steps
+
+    def root_xy(self):
+        return np.asarray(self.roots(self.steps), float)
 
     def reset(self, state, traj, fps):
         self.reset_with, self.steps = (state, traj, fps), 0
@@ -339,14 +343,15 @@ def test_rollout_metrics_of_a_hand_built_record():
     assert policy.seen == list(range(S))                 # each action from the latest observation
     assert frames == [(env, k) for k in range(S)]
     assert r == {"fell": False, "time_to_fall": 4.8, "mean_error": 0.5, "final_error": 1.0,
-                 "plausibility": pytest.approx((72 * 1.0 + 72 * np.exp(-2.0)) / 144)}
+                 "plausibility": pytest.approx((72 * 1.0 + 72 * np.exp(-2.0)) / 144),
+                 "velocity_plausibility": pytest.approx((72 * 1.0 + 72 * np.exp(-2.0)) / 144)}   # root still on a still path
     assert r["plausibility"] == pytest.approx(0.5676676416)     # (1 + e^-2) / 2
     # a fall at step 35 (the 36th step) on the path: 36 of 144 terms are exp(0) = 1, the rest 0
     env = _scripted([0.0] * S, fall_at=35)
     r = rollouts.rollout(env, _FixedPolicy(), state, traj)
     assert env.steps == 36
     assert r == {"fell": True, "time_to_fall": pytest.approx(36 / 30), "mean_error": 0.0, "final_error": 0.0,
-                 "plausibility": 0.25}
+                 "plausibility": 0.25, "velocity_plausibility": pytest.approx(0.25 * 2 / 12)}   # 2 of 12 steps done
     # d_s = 0.01 s m, falling at step 59: the errors of the 60 steps up to the fall
     d = [0.01 * s for s in range(S)]
     env = _scripted(d, fall_at=59)
@@ -358,6 +363,27 @@ def test_rollout_metrics_of_a_hand_built_record():
     assert r["fell"] and r["time_to_fall"] == pytest.approx(2.0)
     assert r["mean_error"] == pytest.approx(0.295) and r["final_error"] == pytest.approx(0.59)
     assert r["plausibility"] == pytest.approx(total / 144) and r["plausibility"] == pytest.approx(0.336802, abs=1e-6)
+    assert r["velocity_plausibility"] == pytest.approx(r["plausibility"] * 4 / 12)   # 0.4 s steps done: 4
+
+
+def test_velocity_plausibility_of_a_zigzag_walked_through_its_middle():
+    """The humanoid walks the middle line (1 m/s along x) of a path that zig-zags +-0.3 m sideways
+    every 0.4 s: it stays within 0.3 m of every target, but its velocity misses the path's by
+    0.75 m/s on the first 0.4 s step and 1.5 m/s on the other eleven (e_j = lateral step * 2.5 Hz):
+        velocity_plausibility = p * (exp(-0.75^2 / (2 0.5^2)) + 11 exp(-1.5^2 / (2 0.5^2))) / 12."""
+    from common.trajectories import zigzag
+    S, sigma = 144, rollouts.VELOCITY_SIGMA
+    line = np.stack([0.4 * np.arange(13), np.zeros(13)], -1)          # (13, 2) 1 m/s along x
+    traj = zigzag(line, np.array([0.0, 1.0]), 0.3)
+    env = _ScriptedEnv([0.3] * S, roots=lambda k: np.array([k / 30, 0.0]))   # on the line, 1 m/s
+    r = rollouts.rollout(env, _FixedPolicy(), object(), traj)
+    p = math.exp(-2 * 0.3 ** 2)
+    match = (math.exp(-0.75 ** 2 / (2 * sigma ** 2)) + 11 * math.exp(-1.5 ** 2 / (2 * sigma ** 2))) / 12
+    assert r["plausibility"] == pytest.approx(p)
+    assert r["velocity_plausibility"] == pytest.approx(p * match) and r["velocity_plausibility"] < 0.05 * p
+    # the same root on the straight line itself: the velocity matches every step
+    env = _ScriptedEnv([0.0] * S, roots=lambda k: np.array([k / 30, 0.0]))
+    assert rollouts.rollout(env, _FixedPolicy(), object(), line)["velocity_plausibility"] == pytest.approx(1.0)
 
 
 def test_rollout_cases_success_rule_at_its_radius(monkeypatch):
@@ -385,7 +411,8 @@ def test_rollout_cases_success_rule_at_its_radius(monkeypatch):
     assert out["plausibility"] == pytest.approx([e(0.3), e(0.300001), e(0.299999), 11 * e(0.1) / 144, (1 + e(1.0)) / 2])
     assert rollouts.summary(out) == pytest.approx({"cases": 5, "success_rate": 0.4, "no_fall_rate": 0.8,
                                                    "mean_error_m": (0.3 + 0.300001 + 0.299999 + 0.1 + 0.5) / 5,
-                                                   "mean_plausibility": out["plausibility"].mean()})
+                                                   "mean_plausibility": out["plausibility"].mean(),
+                                                   "mean_velocity_plausibility": out["velocity_plausibility"].mean()})
 
 
 def test_evaluate_locomotion_contract(tmp_path):

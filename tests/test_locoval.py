@@ -106,7 +106,7 @@ def test_metrics_hand_cases():
     assert train_locoval.roc_auc(np.array([0.1, 0.9, 0.5, 0.3]), np.array([1, 0, 1, 0], bool)) == 0.25
     assert train_locoval.spearman(np.arange(6), np.arange(6) ** 3) == pytest.approx(1.0)
     edits = train_locoval.impossible_edits(np.cumsum(np.ones((3, 13, 2)) * 0.5, 1), np.random.default_rng(0))
-    assert set(edits) == {"x3_speed", "teleport", "reversal", "zigzag"} and edits["teleport"].shape == (3, 13, 2)
+    assert set(edits) == {*train_locoval.IMPOSSIBLE, "zigzag_0.3m", "x2_speed"} and edits["teleport"].shape == (3, 13, 2)
 
 
 def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
@@ -131,13 +131,16 @@ def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
     model = load_locoval(str(tmp_path / "locoval_traj.pt"), "traj")
     p = model(torch.as_tensor(cache["test_traj"], dtype=torch.float32)).numpy()
     assert report["variants"]["traj"]["test_mae"] == pytest.approx(np.abs(p - free["plausibility"]).mean(), abs=1e-6)
-    # a cache without those labels (an older version) gets only them added
-    atomic_save_npz(tmp_path / "pairs.npz", **{k: v for k, v in cache.items() if "nopose" not in k})
+    assert np.array_equal(cache["test_nopose_velocity_plausibility"], free["velocity_plausibility"])
+    # a cache without every label (an older version) is relabelled, to the same labels
+    atomic_save_npz(tmp_path / "pairs.npz", **{k: v for k, v in cache.items() if "velocity_plausibility" not in k})
     train_locoval.main(args + ["--variants", "[traj]"])
-    upgraded = np.load(tmp_path / "pairs.npz")
-    assert set(upgraded.files) == set(cache) and all(np.array_equal(upgraded[k], v) for k, v in cache.items())
+    relabelled = np.load(tmp_path / "pairs.npz")
+    assert set(relabelled.files) == set(cache) and all(np.array_equal(relabelled[k], v) for k, v in cache.items())
     mtime = (tmp_path / "pairs.npz").stat().st_mtime
     train_locoval.main(args)                                        # reuses the labels
+    assert (tmp_path / "pairs.npz").stat().st_mtime == mtime
+    train_locoval.main(args + ["--label", "velocity_plausibility", "--variants", "[traj_vel]"])   # ours, same cache
     assert (tmp_path / "pairs.npz").stat().st_mtime == mtime
     moved = tmp_path / "moved" / "p.pt"                             # the same weights elsewhere
     moved.parent.mkdir()
@@ -248,3 +251,17 @@ def test_jagged_paths_keep_the_start_and_are_rougher():
         assert j.shape == (13, 2) and np.allclose(j[0], tr[0])
         steps = np.linalg.norm(np.diff(j, axis=0), axis=-1)
         assert steps.mean() > np.linalg.norm(np.diff(tr, axis=0), axis=-1).mean() + 0.05
+
+
+def test_labeller_mismatch_warns_for_another_humanoid(tmp_path):
+    """A LocoVal records the sha256 of the humanoid that labelled it; scoring it beside another
+    humanoid gives a warning naming both, beside its own none."""
+    from common.io import atomic_torch_save, file_digest
+    from common.locoval import labeller_mismatch
+    own, other = tmp_path / "own.pt", tmp_path / "other.pt"
+    own.write_bytes(b"one humanoid"); other.write_bytes(b"another humanoid")
+    lv = tmp_path / "lv.pt"
+    atomic_torch_save({"kind": "locoval", "policy": f"own.pt sha256:{file_digest(own)} iteration 3"}, lv)
+    assert labeller_mismatch(lv, own) == ""
+    warning = labeller_mismatch(lv, other)
+    assert warning.startswith("warning:") and file_digest(own) in warning and file_digest(other) in warning
