@@ -31,6 +31,8 @@
 #   demo_exploit  K = 20 demo predictors trained against the committed, the jagged-path and the
 #                 hard-negative LocoVals: head speed and motion-primitive chi-square (~1.5 h for ROUNDS=2)
 #   eth_ucy_ensemble  zara1 / hotel EmLoco predictors trained against a mean of five LocoVals (~1 h)
+#   eth_ucy_velocity  zara1 EmLoco (seed 0) against the seed's and our velocity-aware traj_vel LocoVal: do the
+#                 heads still run fast and jitter? (validation split; ~20 min)
 # lambda_: the seed's 0.75 / 0.8 / 0.85, and 0.5 / 0.4, in the range our LocoVal's scores take.
 # Every HTP run resumes (--resume true): a finished run is picked up as it is, so rerunning a table
 # after a change retrains only what was deleted; an EmLoco run (alpha > 0) trained against another
@@ -303,6 +305,36 @@ eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (aft
     done
 }
 
+eth_ucy_velocity() {   # experiment (docs/experiments.md V9): zara1, seed 0, EmLoco against the seed's traj_vel
+                       # LocoVal and against ours (velocity-aware label); validation-split heads: speed, χ² (~20 min)
+    check_eth_ucy
+    local d=out/exp_vel_zara1 names=() files=() lv a judge
+    lv_file() { if [ "$1" = velocity ]; then echo checkpoints/locoval_traj_vel_velocity.pt; else echo checkpoints/locoval_traj_vel.pt; fi; }
+    mkdir -p $d
+    $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/zara1" --seed 0 --out $d/alpha0.pt --resume true
+    $PY evaluate.py htp --checkpoint $d/alpha0.pt --split val --out $d/alpha0.val.npz
+    local runs=(alpha0)
+    for lv in traj_vel velocity; do
+        for a in 0.1 1; do
+            $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/zara1" --seed 0 --alpha $a \
+                --locoval "$(lv_file $lv)" --out "$d/${lv}_alpha$a.pt" --resume true
+            $PY evaluate.py htp --checkpoint "$d/${lv}_alpha$a.pt" --split val --out "$d/${lv}_alpha$a.val.npz"
+            runs+=("${lv}_alpha$a")
+        done
+    done
+    for judge in traj_vel velocity; do
+        names=(); files=()
+        for r in "${runs[@]}"; do
+            $PY evaluate.py metrics --predictions "$d/$r.val.npz" --locoval "$(lv_file $judge)" \
+                --lambdas "[0.8]" --out "$d/$r.val.$judge.json"
+            names+=("$r"); files+=("$d/$r.val.$judge.json")
+        done
+        $PY evaluate.py table --kind motion --row-label predictor --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
+            --names "[$(IFS=,; echo "${names[*]}")]" --out "out/tables/eth_ucy_velocity_$judge.md" \
+            --title "zara1 validation split, K = 20, 6 epochs, seed 0; mean score by the $judge LocoVal"
+    done
+}
+
 cmu() {
     [ -d "$CMU_MOCAP" ] || { echo "run_tables: CMU clips not found at $CMU_MOCAP (set CMU_MOCAP=...)"; exit 1; }
     # one clip held out for test, one for validation; the others train (only 07_01, 08_09 and one
@@ -344,6 +376,7 @@ case "${1:-}" in
     eth_ucy_emloco) eth_ucy_emloco; readme ;;
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
     eth_ucy_ensemble) eth_ucy_ensemble ;;
+    eth_ucy_velocity) eth_ucy_velocity ;;
     cmu) cmu; readme ;;
     figures) figures ;;
     benchmarks) benchmarks; readme ;;
