@@ -48,9 +48,10 @@ class LocomotionConfig:
 
 
 def evaluate_locomotion(cfg):
+    """(the checked case file, the rollout metrics of its cases)."""
     cases = check_cases(read_npz(cfg.cases), cfg.cases)
-    return rollout_cases(cfg.checkpoint, cases["trajectory"], cases.get("velocity"), cases.get("pose"),
-                         cfg.workers, cfg.seed, cfg.start_phase)
+    return cases, rollout_cases(cfg.checkpoint, cases["trajectory"], cases.get("velocity"), cases.get("pose"),
+                                cfg.workers, cfg.seed, cfg.start_phase)
 
 
 def film(cfg, path, frames=6):
@@ -414,10 +415,10 @@ def main(argv=None):
         print(f"evaluate score: {len(out['plausibility'])} cases, mean plausibility "
               f"{out['plausibility'].mean():.3f} -> {cfg.out}")
         return out
-    out = evaluate_locomotion(cfg)
+    cases, out = evaluate_locomotion(cfg)
     atomic_save_npz(cfg.out, **out)
     s = {"checkpoint": cfg.checkpoint, "case_file": cfg.cases, **summary(out)}
-    scene = read_npz(cfg.cases).get("scene")
+    scene = cases.get("scene")
     if scene is not None:                                  # real futures: per recording too
         s["per_scene"] = {str(n): summary({k: v[scene == n] for k, v in out.items()}) for n in np.unique(scene)}
     atomic_write_text(cfg.out + ".summary.json", json.dumps(s, indent=1))

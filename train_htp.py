@@ -274,7 +274,7 @@ def train(cfg):
             atomic_torch_save({"kind": "htp_resume", "model": model.state_dict(), "opt": opt.state_dict(),
                                "gen": gen.get_state(), "torch_rng": torch.get_rng_state(), "epoch": epoch + 1,
                                "best": best, "best_state": best_state, "rows": rows, "best_epoch": best_epoch,
-                               "stopped": stopped, "locoval_sha": locoval_sha}, resume_path)
+                               "locoval_sha": locoval_sha}, resume_path)
             buf = io.StringIO(); csv.writer(buf).writerows([header, *rows])
             atomic_write_text(cfg.out + ".csv", buf.getvalue())
         if stopped:

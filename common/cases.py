@@ -56,14 +56,15 @@ def recording_files(root, recording):
 
 def role_futures(root, role, obs_len=ETH_UCY_OBS):
     """Every 4.8 s future of the recordings with `role` (RECORDING_ROLES) after `obs_len` observed
-    rows (a whole observed window, as the HTP windows), on each recording's real time axis: obs (N, obs_len, 2), trajectory (N, 13, 2) at 2.5 fps
-    (point 0 = the last observed position; linearly resampled when the rows are not 0.4 s apart),
-    velocity (N, 2) [m/s] from the last two observed rows, scene (N,) the recording."""
+    rows (a whole observed window, as the HTP windows), on each recording's real time axis:
+    trajectory (N, 13, 2) at 2.5 fps (point 0 = the last observed position; linearly resampled
+    when the rows are not 0.4 s apart), velocity (N, 2) [m/s] from the last two observed rows,
+    scene (N,) the recording."""
     from common.readers import read_eth_ucy
     from common.windows import build_windows
     if role not in RECORDING_ROLES:
         raise DataError(f"unknown role '{role}' ({', '.join(RECORDING_ROLES)})")
-    out = {k: [] for k in ("obs", "trajectory", "velocity", "scene")}
+    out = {k: [] for k in ("trajectory", "velocity", "scene")}
     for rec in RECORDING_ROLES[role]:
         fps = TRUE_FPS.get(rec, FPS)
         rows = int(round((POINTS - 1) / FPS * fps))                  # future rows in 4.8 s (eth: 20)
@@ -75,7 +76,6 @@ def role_futures(root, role, obs_len=ETH_UCY_OBS):
             a = (at - lo)[:, None]
             out["trajectory"].append(full[:, lo] * (1 - a) + full[:, lo + 1] * a)   # (N, 13, 2)
             out["velocity"].append((w["obs"][:, -1] - w["obs"][:, -2]).astype(np.float64) * fps)
-            out["obs"].append(w["obs"])
             out["scene"].append(np.full(len(w["obs"]), rec))
     return {k: np.concatenate(v) for k, v in out.items()}
 
