@@ -4,6 +4,9 @@
 # RESULTS=results writes the committed copies and splices them into README.md).
 #   bash run_tables.sh humanoid   the committed humanoid on the four test case files (generated paths,
 #                                 the ETH/UCY test recordings, standing, x4 speed): success, falls, error (~5 min)
+#   bash run_tables.sh humanoid_val   the recipe's humanoid (RECIPE_HUMANOID, default out/humanoid/locomotion.pt:
+#                                 train_locomotion.py --recipe configs/locomotion_recipe.yaml) beside the committed
+#                                 one on the validation case files (the val recordings, generated, standing) (~6 min)
 #   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
 #   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error beside the K = 1 sweep,
 #                                 and which of the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
@@ -58,6 +61,7 @@ PEOPLE=${PEOPLE:-6 12}                  # demo_small: the numbers of train-split
 DRAWS=${DRAWS:-0}                       # ... and the seeds that draw them
 EPOCHS=${EPOCHS:-180}                   # demo_long: the epochs of its K = 1 sweep
 LRS=${LRS:-1e-4 1e-3}                   # demo_grid: the learning rates of its sweeps
+RECIPE_HUMANOID=${RECIPE_HUMANOID:-out/humanoid/locomotion.pt}   # humanoid_val: the recipe's humanoid
 SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
 mkdir -p out/tables "$RESULTS"
 
@@ -85,6 +89,27 @@ humanoid() {   # the humanoid's table: the four test case files of checkpoints/R
     $PY evaluate.py table --kind locomotion --row-label "case file" --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
         --names "[generated paths 0.3-2 m/s, ETH/UCY test recordings, standing (< 0.2 m/s), x4 speed]" \
         --out "$RESULTS/humanoid.md" --title "checkpoints/locomotion.pt, 4.8 s rollouts (success: no fall and mean error <= 0.3 m)"
+}
+
+humanoid_val() {   # validation case files (the val recordings of RECORDING_ROLES, generated paths, standing):
+                   # what a recipe is chosen on; the committed humanoid beside the recipe's
+    local d=out/tables/humanoid_val files=() names=() c h
+    mkdir -p $d
+    $PY evaluate.py cases --source generator --n 200 --seed 201 --out $d/cases_generator.npz
+    $PY evaluate.py cases --source eth_ucy --data "$ETH_UCY" --role val --max-per-scene 100 --seed 7 --out $d/cases_eth_ucy_val.npz
+    $PY evaluate.py cases --source generator --n 100 --speed-min 0 --speed-max 0.2 --seed 203 --out $d/cases_standing.npz
+    for h in checkpoints/locomotion.pt "$RECIPE_HUMANOID"; do
+        local tag; tag=$(basename "$(dirname "$h")")
+        for c in generator eth_ucy_val standing; do
+            $PY evaluate.py locomotion --checkpoint "$h" --cases $d/cases_$c.npz --out $d/loco_${tag}_$c.npz --film -1
+            files+=("$d/loco_${tag}_$c.npz.summary.json")
+        done
+        names+=("$h — generated paths 0.3-2 m/s" "$h — ETH/UCY val recordings" "$h — standing (< 0.2 m/s)")
+    done
+    local IFS=,
+    $PY evaluate.py table --kind locomotion --row-label "humanoid: case file" --mean false --metrics "[${files[*]}]" \
+        --names "[${names[*]}]" --out "$RESULTS/humanoid_val.md" \
+        --title "Validation case files, 4.8 s rollouts (success: no fall and mean error <= 0.3 m)"
 }
 
 figures() {   # the README's demo figures, from the committed K = 20 EmLoco predictor (evaluate.py metrics --figures)
@@ -365,6 +390,7 @@ EOF
 
 case "${1:-}" in
     humanoid) humanoid; readme ;;
+    humanoid_val) humanoid_val; readme ;;
     demo) demo; readme ;;
     demo_bound) demo_bound; readme ;;
     demo_small) demo_small ;;
@@ -382,5 +408,5 @@ case "${1:-}" in
     benchmarks) benchmarks; readme ;;
     all) humanoid; demo; demo_bound; figures; eth_ucy_zero_shot; eth_ucy_emloco; cmu; benchmarks; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {humanoid|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {humanoid|humanoid_val|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble}"; exit 2 ;;
 esac

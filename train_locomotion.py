@@ -8,6 +8,8 @@ Writes  <out> (out/locomotion.pt)           the policy + config (what common/rol
         <out>.csv                           one row per iteration: samples/s, episode length,
                                             returns, tracking error, falls
         <out>.config.yaml
+        with --recipe R --out-dir D: each phase of R in order as D/<phase>.pt (+ the files above),
+        D/recipe.csv (iterations, samples, wall time per phase), D/recipe.yaml (R)
 
 Environment (common/humanoid.py): the PyBullet DeepMimic humanoid, 240 Hz simulation, 30 Hz
 control, stable PD; an episode starts from a mocap state h0 (any phase of walk, run, turns) placed
@@ -39,18 +41,21 @@ repeats the run it continues.
 """
 import csv
 import dataclasses
+import io
 import multiprocessing as mp
 import os
+import shutil
 import time
 
 import numpy as np
 import torch
 from tqdm import tqdm
 
-from common.config import load_config, save_config
+from common.cases import role_futures
+from common.config import load_config, make_config, read_yaml, save_config
 from common.humanoid import (CLIPS, START_PHASE, STATE_SIZE, HumanoidEnv, InitialStates, RewardConfig,
                              heading_yup, place)
-from common.io import DataError, atomic_torch_save, load_torch, seed_everything
+from common.io import DataError, atomic_torch_save, atomic_write_text, load_torch, seed_everything
 from common.policy import LocomotionPolicy, load_policy
 from common.tf_bundle import read_tf_bundle
 from common.trajectories import FPS, GeneratorConfig, generate, rotate_xy
@@ -91,12 +96,18 @@ class Config:
     ema: float = 0.0                 # > 0: <out> holds the exponential moving average of the policy's
                                      # weights, this much per iteration (the trained weights stay in
                                      # <out>.resume.pt): single iterates of a fine-tuning swing
+    ema_start: int = 0               # ... the average starts at the weights after this many iterations
+    snapshots: tuple = ()            # iterations after which <out> is also kept as <out stem>_it<N>.pt
+                                     # (at the run's last iteration when it is shorter: a cut recipe)
     warm_start: bool = True          # False: train from scratch
     init_from: str = ""              # start from this locomotion checkpoint's policy (fresh optimisers)
     pretrained: str = "data/policies/humanoid3d/humanoid3d_walk.ckpt"   # in pybullet_data
     heading_noise_deg: float = 30.0  # tau_f starts within this of the humanoid's heading [deg]
     init_clips: tuple = tuple(CLIPS)  # clips h0 is drawn from (all phases)
     real_paths: tuple = ()           # tracks/poses .npz files or ETH/UCY folders/files: train-split futures
+    eth_ucy_train: bool = False      # also the futures of the ETH/UCY training recordings, whole
+                                     # (common/cases.py RECORDING_ROLES: crowds_zara03, uni_examples)
+    eth_ucy: str = "../shared/data/eth_ucy"   # ... read from this Social-GAN folder
     p_real_paths: float = 0.3        # ... used instead of a generated path with this probability
     w_traj: float = 0.6              # reward weight of the path term exp(-2 d^2)
     w_style: float = 0.4             # reward weight of the style term r_style
@@ -129,6 +140,12 @@ class Config:
                                      # [0, V0_FREE_MAX] m/s along the start heading (a real case's v_root0
                                      # is its last observed step: people slowing down or speeding up)
     resume: bool = False             # continue from <out>.resume.pt
+    recipe: str = ""                 # a recipe YAML (configs/locomotion_recipe.yaml): train its phases in
+                                     # order into out_dir (finished phases are skipped, a cut one resumes);
+                                     # the other keys here are then ignored
+    out_dir: str = "out/humanoid"    # the recipe's outputs: <out_dir>/<phase>.pt (+ .csv, ...), recipe.csv
+    recipe_max_iterations: int = 0   # > 0: every recipe phase cut to at most this many iterations (a
+                                     # quick run-through of the recipe)
 
 
 # ---------------------------------------------------------------- warm start
@@ -160,8 +177,12 @@ def path_points(cfg):
 
 
 def load_real_paths(cfg):
-    """Real train-split futures (K, 13, 2) when configured, else None."""
-    return real_futures(cfg.real_paths, path_points(cfg)) if cfg.real_paths else None
+    """Real futures (K, 13, 2): train-split ones of real_paths and, with eth_ucy_train, every future
+    of the ETH/UCY training recordings; None when neither is configured."""
+    paths = [real_futures(cfg.real_paths, path_points(cfg))] if cfg.real_paths else []
+    if cfg.eth_ucy_train:
+        paths.append(role_futures(cfg.eth_ucy, "train")["trajectory"])
+    return np.concatenate(paths) if paths else None
 
 
 def new_episode(rng, states, cfg, gen_cfg, paths=None):
@@ -271,6 +292,11 @@ def gae(values, next_values, batch, gamma, lam):
 # ---------------------------------------------------------------- main
 def main(argv=None):
     cfg = load_config(Config, argv, __doc__.splitlines()[0], "configs/train_locomotion.yaml")
+    return run_recipe(cfg) if cfg.recipe else train(cfg)
+
+
+def train(cfg):
+    """One PPO run of `cfg` (one phase of a recipe)."""
     seed_everything(cfg.seed)
     for clip in (cfg.style_clip, *cfg.init_clips):
         if clip not in CLIPS:
@@ -301,12 +327,14 @@ def main(argv=None):
             group["lr"] = lr                     # the learning rates are the config's, not the file's
         start, samples, wall0 = ck["iteration"], ck["samples"], ck["wall_s"]
         ema = ck.get("ema") if cfg.ema else None
+        if os.path.exists(log_path):            # a row written after the last checkpoint goes
+            with open(log_path) as f:
+                lines = f.read().splitlines(keepends=True)
+            atomic_write_text(log_path, "".join(lines[:1 + start]))
         print(f"train_locomotion: resuming {resume_path} at iteration {start}")
     elif os.path.exists(log_path):
         os.remove(log_path)
     save_config(cfg, cfg.out)
-    if cfg.ema and ema is None:                 # the average starts at the weights training starts from
-        ema = {k: v.clone() for k, v in policy.state_dict().items()}
 
     ctx = mp.get_context("fork")
     pipes, procs = [], []
@@ -322,6 +350,8 @@ def main(argv=None):
         bar = tqdm(range(start, cfg.iterations), initial=start, total=cfg.iterations, desc="PPO")
         for it in bar:
             t0 = time.time()
+            if cfg.ema and ema is None and it >= cfg.ema_start:     # the average starts here
+                ema = {k: v.clone() for k, v in policy.state_dict().items()}
             frac = min(1.0, it / max(cfg.noise_anneal_iters, 1))
             policy.noise.fill_(cfg.noise_start + frac * (cfg.noise_end - cfg.noise_start))
             weights = {k: v.clone() for k, v in policy.state_dict().items()}
@@ -395,6 +425,10 @@ def main(argv=None):
                     w.writeheader()
                 w.writerow(row)
             save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall, skills, ema)
+            for n in cfg.snapshots:
+                if it + 1 == min(n, cfg.iterations):
+                    shutil.copyfile(cfg.out, snapshot_path(cfg.out, n) + ".tmp")
+                    os.replace(snapshot_path(cfg.out, n) + ".tmp", snapshot_path(cfg.out, n))
             bar.set_postfix(sps=f"{row['samples_per_s']:.0f}", err=f"{row['track_error_m']:.2f}",
                             fall=f"{row['fall_rate']:.2f}", rollout=f"{t_roll:.1f}s")
     finally:
@@ -403,8 +437,96 @@ def main(argv=None):
         for p in procs:
             p.join(timeout=10)
     if start >= cfg.iterations:            # nothing to train: still write <out> and <out>.resume.pt
+        if cfg.ema and ema is None:
+            ema = {k: v.clone() for k, v in policy.state_dict().items()}
         save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0, skills, ema)
     return policy
+
+
+def snapshot_path(out, n):
+    """Where `snapshots` keeps <out> after iteration n: <out stem>_it<n>.pt."""
+    return f"{os.path.splitext(out)[0]}_it{n}.pt"
+
+
+# ---------------------------------------------------------------- the recipe
+RECIPE_KEYS = ("recipe", "out_dir", "recipe_max_iterations", "out", "resume")   # set by the recipe itself
+
+
+def recipe_phases(cfg):
+    """The recipe's phases as Configs, in order. The YAML holds `defaults` (keys every phase starts
+    from) and `phases` (a list of {name, keys}); a path value '@name' is phase `name`'s output
+    <out_dir>/<name>.pt (or its snapshot '@name_it<N>'), which must come from an earlier phase."""
+    recipe = read_yaml(cfg.recipe)
+    if set(recipe) - {"defaults", "phases"} or not isinstance(recipe.get("phases"), list) or not recipe["phases"]:
+        raise DataError(f"{cfg.recipe}: a recipe holds 'defaults' (a mapping) and 'phases' (a list)")
+    names = [f.name for f in dataclasses.fields(Config) if f.name not in RECIPE_KEYS]
+    made, phases = {}, []
+    for k, phase in enumerate(recipe["phases"]):
+        phase = {**(recipe.get("defaults") or {}), **phase}
+        name = phase.pop("name", None)
+        where = f"{cfg.recipe}: phase {k + 1} ({name or 'no name'})"
+        bad = sorted(set(phase) - set(names))
+        if bad:
+            raise DataError(f"{where}: keys must be train_locomotion.py Config keys (not {list(RECIPE_KEYS)}); "
+                            f"unknown: {bad}")
+        if not name or name in made:
+            raise DataError(f"{where}: needs a 'name' not used by an earlier phase")
+        for key in ("init_from", "fast_from", "slow_from"):
+            ref = phase.get(key, "")
+            if isinstance(ref, str) and ref.startswith("@"):
+                if ref[1:] not in made:
+                    raise DataError(f"{where}: {key} {ref} is not an earlier phase's output or snapshot")
+                phase[key] = made[ref[1:]]
+        p = make_config(Config, {**phase, "out": os.path.join(cfg.out_dir, name + ".pt"), "resume": True}, where)
+        if any(not isinstance(n, int) or not 1 <= n <= p.iterations for n in p.snapshots):
+            raise DataError(f"{where}: snapshots {list(p.snapshots)} must lie in 1..{p.iterations}")
+        if cfg.recipe_max_iterations > 0:
+            p = dataclasses.replace(p, iterations=min(p.iterations, cfg.recipe_max_iterations))
+        made[name] = p.out
+        made.update({f"{name}_it{n}": snapshot_path(p.out, n) for n in p.snapshots})
+        phases.append((name, p))
+    return phases
+
+
+def run_recipe(cfg):
+    """Train the recipe's phases in order. A phase whose <out> holds its iterations (and snapshots)
+    is skipped; one cut short resumes from <out>.resume.pt; one made with other settings stops the
+    recipe. Writes <out_dir>/recipe.csv (a row per phase) and prints the total wall time."""
+    phases = recipe_phases(cfg)
+    os.makedirs(cfg.out_dir, exist_ok=True)
+    atomic_write_text(os.path.join(cfg.out_dir, "recipe.yaml"), open(cfg.recipe).read())
+    t0, rows, retrained = time.time(), [], set()
+    for k, (name, p) in enumerate(phases):
+        done, same = None, lambda c: {**c, "iterations": p.iterations, "resume": True} == dataclasses.asdict(p)
+        for path in (p.out + ".resume.pt", p.out):
+            if os.path.exists(path):
+                if not same(load_torch(path).get("config", {})):
+                    raise DataError(f"{path}: made with other settings than phase '{name}' of {cfg.recipe}; "
+                                    f"delete it or choose another --out-dir")
+                done = load_torch(path)["iteration"] >= p.iterations and all(
+                    os.path.exists(snapshot_path(p.out, n)) for n in p.snapshots)
+                break
+        if {p.init_from, p.fast_from, p.slow_from} & retrained:    # an input changed: start it again
+            for path in (p.out, p.out + ".resume.pt", *(snapshot_path(p.out, n) for n in p.snapshots)):
+                if os.path.exists(path):
+                    os.remove(path)
+            done = False
+        print(f"recipe: phase {k + 1}/{len(phases)} '{name}': " + ("done, skipped" if done else
+              f"{p.iterations} iterations -> {p.out}"))
+        if not done:
+            train(p)
+            retrained |= {p.out, *(snapshot_path(p.out, n) for n in p.snapshots)}
+        ck = load_torch(p.out)
+        rows.append({"phase": name, "iterations": ck["iteration"], "samples": ck["samples"],
+                     "wall_s": round(ck["wall_s"], 1), "out": p.out})
+    table = io.StringIO()
+    w = csv.DictWriter(table, fieldnames=list(rows[0]))
+    w.writeheader(); w.writerows(rows)
+    atomic_write_text(os.path.join(cfg.out_dir, "recipe.csv"), table.getvalue())
+    total = sum(r["wall_s"] for r in rows)
+    print(f"recipe: {len(rows)} phases, training wall time {total / 60:.1f} min in all "
+          f"(this run {(time.time() - t0) / 60:.1f} min); the humanoid: {rows[-1]['out']}")
+    return rows
 
 
 def skill_entry(path):

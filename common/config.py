@@ -51,7 +51,8 @@ def field_help(cfg_cls):
     return helps
 
 
-def _read_yaml(path):
+def read_yaml(path):
+    """A YAML file's mapping; a one-line DataError naming the file when it is not one."""
     try:
         with open(path) as f:
             loaded = yaml.safe_load(f) or {}
@@ -87,7 +88,7 @@ def load_config(cfg_cls, argv=None, description=None, default_yaml=None):
     if config:
         if not os.path.isfile(config):
             raise DataError(f"{config}: config file not found")
-        values.update(_read_yaml(config))
+        values.update(read_yaml(config))
         origin.update({key: config for key in values})
 
     def parse(key, text, flag):                 # a text field keeps the text as typed ('a: b' is a mapping to YAML)
@@ -107,15 +108,27 @@ def load_config(cfg_cls, argv=None, description=None, default_yaml=None):
         text = getattr(args, "flag_" + name)
         if text is not None:
             values[name] = parse(name, text, "--" + name.replace("_", "-"))
+    return make_config(cfg_cls, values, origin)
+
+
+def make_config(cfg_cls, values, origin):
+    """`cfg_cls(**values)` after checking the keys and coercing each value to its field's type;
+    origin[key] (or origin itself, a string) names where a value came from, for the errors."""
+    names = [f.name for f in dataclasses.fields(cfg_cls)]
+    defaults = {f.name: f.default for f in dataclasses.fields(cfg_cls)}
+    values = dict(values)
+    where = (lambda key: origin) if isinstance(origin, str) else origin.get
     unknown = sorted(set(values) - set(names))
     if unknown:
-        raise DataError(f"{origin[unknown[0]]}: unknown config key(s) {unknown}; known keys: {names}")
+        raise DataError(f"{where(unknown[0])}: unknown config key(s) {unknown}; known keys: {names}")
     for key, value in values.items():   # '5e-5' is a string to YAML 1.1: coerce to the field's type
-        kind, bad = type(defaults[key]), f"{origin[key]}: config key {key}"
+        kind, bad = type(defaults[key]), f"{where(key)}: config key {key}"
         if kind is tuple and isinstance(value, str):                 # one path for a list of paths
             values[key] = (value,) if value else ()
         elif kind is tuple and not isinstance(value, (list, tuple)):
             raise DataError(f"{bad}: expected a list, got {value!r}")
+        elif kind is tuple:
+            values[key] = tuple(value)
         elif kind is bool and not isinstance(value, bool):
             raise DataError(f"{bad}: expected true or false, got {value!r}")
         elif kind in (int, float) and isinstance(value, (str, int, float)) and not isinstance(value, bool):

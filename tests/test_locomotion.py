@@ -605,3 +605,100 @@ def test_ema_checkpoint_holds_the_average_and_resume_keeps_training_the_weights(
     avg2, trained2 = torch.load(out, weights_only=False)["policy"], torch.load(out + ".resume.pt", weights_only=False)
     assert torch.allclose(avg2["actor.4.weight"], (avg["actor.4.weight"] + trained2["policy"]["actor.4.weight"]) / 2)
     load_policy(out)                                     # evaluate.py loads the average
+
+
+def test_ema_start_and_snapshots(tmp_path):
+    """ema_start: <out> holds the raw weights until the average starts, then averages from there;
+    snapshots keep <out> after the named iterations (the last one when the run is shorter)."""
+    out = str(tmp_path / "loco.pt")
+    args = ["--out", out, "--workers", "1", "--steps-per-worker", "32", "--minibatch", "32", "--epochs", "1",
+            "--critic-warmup", "0", "--actor-lr", "1e-3", "--set", "ema=0.5", "--set", "ema_start=1",
+            "--set", "snapshots=[1,5]", "--iterations", "2"]
+    train_locomotion.main(args)
+    it1 = torch.load(out[:-3] + "_it1.pt", weights_only=False)
+    assert it1["iteration"] == 1
+    w2 = torch.load(out + ".resume.pt", weights_only=False)["policy"]["actor.4.weight"]
+    w1 = it1["policy"]["actor.4.weight"]                     # no average yet after iteration 1: the raw weights
+    assert torch.allclose(torch.load(out, weights_only=False)["policy"]["actor.4.weight"], (w1 + w2) / 2)
+    assert torch.equal(torch.load(out[:-3] + "_it5.pt", weights_only=False)["policy"]["actor.4.weight"],
+                       torch.load(out, weights_only=False)["policy"]["actor.4.weight"])
+
+
+def _tiny_recipe(tmp_path, phases):
+    path = tmp_path / "recipe.yaml"
+    path.write_text(json.dumps({"defaults": {"workers": 1, "steps_per_worker": 32, "minibatch": 32, "epochs": 1,
+                                             "critic_warmup": 0, "iterations": 1}, "phases": phases}))
+    return str(path)
+
+
+def test_recipe_chains_phases_skips_finished_ones_and_restarts_what_follows_a_change(tmp_path):
+    recipe = _tiny_recipe(tmp_path, [
+        {"name": "walk", "iterations": 2, "snapshots": [1]},
+        {"name": "fast", "init_from": "@walk_it1", "seed": 1},
+        {"name": "both", "init_from": "@walk", "fast_from": "@fast", "iterations": 0}])
+    out_dir = str(tmp_path / "h")
+    run = lambda *extra: train_locomotion.main(["--recipe", recipe, "--out-dir", out_dir, *extra])  # noqa: E731
+    rows = run("--recipe-max-iterations", "1")
+    assert [(r["phase"], r["iterations"]) for r in rows] == [("walk", 1), ("fast", 1), ("both", 0)]
+    _, both = load_policy(os.path.join(out_dir, "both.pt"))
+    assert both["fast"]["source"] == os.path.join(out_dir, "fast.pt")
+    assert both["config"]["init_from"] == os.path.join(out_dir, "walk.pt")
+    stamp = {f: os.path.getmtime(os.path.join(out_dir, f)) for f in ("walk.pt", "fast.pt", "both.pt")}
+    run("--recipe-max-iterations", "1")                                 # finished: nothing trains
+    assert stamp == {f: os.path.getmtime(os.path.join(out_dir, f)) for f in stamp}
+    rows = run()                                                        # the whole recipe: walk resumes to 2
+    assert [(r["phase"], r["iterations"]) for r in rows] == [("walk", 2), ("fast", 1), ("both", 0)]
+    assert len(open(os.path.join(out_dir, "walk.pt.csv")).read().strip().splitlines()) == 1 + 2
+    assert len(open(os.path.join(out_dir, "fast.pt.csv")).read().strip().splitlines()) == 1 + 1   # started again
+    assert os.path.getmtime(os.path.join(out_dir, "both.pt")) > stamp["both.pt"]
+    assert open(os.path.join(out_dir, "recipe.csv")).readline().strip() == "phase,iterations,samples,wall_s,out"
+    with pytest.raises(DataError, match="other settings than phase 'walk'"):
+        train_locomotion.main(["--recipe", _tiny_recipe(tmp_path, [{"name": "walk", "iterations": 2, "seed": 5}]),
+                               "--out-dir", out_dir])
+
+
+@pytest.mark.parametrize("phases, msg", [
+    ([{"name": "a", "lr": 1}], "phase 1 \\(a\\).*unknown: \\['lr'\\]"),
+    ([{"name": "a", "out": "x.pt"}], "not \\[.recipe.*unknown: \\[.out.\\]"),
+    ([{"iterations": 1}], "phase 1 \\(no name\\)"),
+    ([{"name": "a"}, {"name": "a"}], "phase 2 \\(a\\): needs a .name. not used by an earlier phase"),
+    ([{"name": "a", "init_from": "@b"}, {"name": "b"}], "init_from @b is not an earlier phase"),
+    ([{"name": "a", "snapshots": [3]}], "snapshots \\[3\\] must lie in 1..1"),
+    ([{"name": "a", "actor_lr": "fast"}], "phase 1 \\(a\\): config key actor_lr: expected a number"),
+])
+def test_bad_recipes(tmp_path, phases, msg):
+    with pytest.raises(DataError, match=msg):
+        train_locomotion.main(["--recipe", _tiny_recipe(tmp_path, phases), "--out-dir", str(tmp_path / "h")])
+
+
+def test_shipped_recipe_runs_cut_to_one_iteration_per_phase(tmp_path, chdir_repo):
+    """configs/locomotion_recipe.yaml end to end, every phase cut to 1 iteration: the humanoid it
+    writes routes paths to its fast and slow skills as the recipe says."""
+    from conftest import shared
+    shared("eth_ucy")
+    out_dir = str(tmp_path / "humanoid")
+    rows = train_locomotion.main(["--recipe", "configs/locomotion_recipe.yaml", "--out-dir", out_dir,
+                                  "--recipe-max-iterations", "1"])
+    assert [r["phase"] for r in rows] == ["walk", "fast", "slow", "locomotion"]
+    _, ck = load_policy(os.path.join(out_dir, "locomotion.pt"))
+    assert ck["fast"]["config"]["phase_speed"] == 1.0 and ck["config"]["fast_speed"] == 0.7
+    assert ck["slow"]["config"]["speed_max"] == 0.7 and ck["config"]["stand_radius"] == 0.4
+    for r in rows[:3]:
+        assert r["iterations"] == 1 and os.path.exists(os.path.join(out_dir, r["phase"] + ".pt.csv"))
+
+
+def test_long_recipe_records_the_lineage_of_the_committed_humanoid(chdir_repo):
+    """configs/locomotion_recipe_phase26.yaml parses (keys, '@' references) and ends as the committed
+    file was assembled: the phase-11 walk, 26 K's fast skill from 0.7 m/s, phase 21's slow skill below."""
+    phases = dict(train_locomotion.recipe_phases(train_locomotion.Config(
+        recipe="configs/locomotion_recipe_phase26.yaml", out_dir="out/p26")))
+    final, committed = phases["locomotion"], load_policy(os.path.join("checkpoints", "locomotion.pt"))[1]
+    assert final.init_from == phases["phase11"].out and final.fast_from == phases["phase26k"].out
+    assert final.slow_from == phases["phase21"].out
+    for key in ("fast_speed", "slow_below", "stand_radius", "lead", "lead_cross"):
+        assert getattr(final, key) == committed["config"][key]
+    for name, skill in (("phase26k", "fast"), ("phase21", "slow")):
+        assert phases[name].iterations == committed[skill]["iteration"]
+        for key in ("exp_rate", "max_dist", "speed_min", "speed_max", "actor_lr", "p_v0_free", "phase_speed", "ema"):
+            if key in committed[skill]["config"]:
+                assert getattr(phases[name], key) == committed[skill]["config"][key], (name, key)
