@@ -12,7 +12,8 @@
 #                                 and which of the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
 #   bash run_tables.sh figures    the README's demo figures from the committed predictor (after run_all.sh)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
-#                                 leave-one-out split (alpha = 0); LOCOVALS / TAG as below
+#                                 leave-one-out split (alpha = 0, trained to early stopping), the paper's
+#                                 rule and ours (median) at lambda_ 0.75-0.85; LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
 #                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
@@ -36,7 +37,7 @@
 #   eth_ucy_ensemble  zara1 / hotel EmLoco predictors trained against a mean of five LocoVals (~1 h)
 #   eth_ucy_velocity  zara1 EmLoco (seed 0) against the seed's and our velocity-aware traj_vel LocoVal: do the
 #                 heads still run fast and jitter? (validation split; ~20 min)
-# lambda_: the seed's 0.75 / 0.8 / 0.85, and 0.5 / 0.4, in the range our LocoVal's scores take.
+# lambda_: the seed's 0.75 / 0.8 / 0.85 (and 0.5 / 0.4 on the demo, in the range its LocoVal's scores take).
 # Every HTP run resumes (--resume true): a finished run is picked up as it is, so rerunning a table
 # after a change retrains only what was deleted; an EmLoco run (alpha > 0) trained against another
 # LocoVal than the one named stops with a message (delete it to retrain; alpha = 0 never reads it).
@@ -263,7 +264,7 @@ eth_ucy_zero_shot() {
             [ "$scene" = eth ] && true_fps=4.1666667
             [ "$seed" = 0 ] && figures=(--figures "$out/figures$TAG" --figure-lambda 0.5)
             $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel.pt" \
-                --lambdas "[0.75, 0.8, 0.85, 0.5, 0.4]" --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics$TAG.json"
+                --lambdas "[0.75, 0.8, 0.85]" --filter-rule median --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics$TAG.json"
         done
     done
     # the table: every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
@@ -274,7 +275,7 @@ eth_ucy_zero_shot() {
     done
     local IFS=,
     $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out "$(results_dir)/eth_ucy_zero_shot$TAG.md" \
-        --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0), filtered zero-shot by the traj_vel LocoVal ($LOCOVALS); mean ± std over seeds ${SEEDS_TABLE:-$SEEDS}"
+        --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0; configs/htp_eth_ucy.yaml: to early stopping), filtered zero-shot by the traj_vel LocoVal ($LOCOVALS) with the paper's rule and ours (median); seeds ${SEEDS_TABLE:-$SEEDS}"
     if [ -z "$TAG" ]; then     # the README's figure: ADE of the heads per LocoVal score bin, zara1 seed 0
         mkdir -p "$RESULTS/figures"
         cp out/tables/eth_ucy/zara1/seed0/figures/ade_by_score.png "$RESULTS/figures/eth_ucy_zara1_ade_by_score.png"

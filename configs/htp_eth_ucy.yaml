@@ -6,6 +6,7 @@ pred_len: 12
 heads: 20
 loss: min
 use_pose: false
-epochs: 6
+epochs: 50            # at most: trained until validation minADE has not improved for `patience` epochs
+patience: 4
 batch: 128
 lr: 5.0e-4
