@@ -42,6 +42,7 @@ repeats the run it continues.
 import csv
 import dataclasses
 import io
+import json
 import multiprocessing as mp
 import os
 import shutil
@@ -55,7 +56,7 @@ from common.cases import role_futures
 from common.config import load_config, make_config, read_yaml, save_config
 from common.humanoid import (CLIPS, START_PHASE, STATE_SIZE, HumanoidEnv, InitialStates, RewardConfig,
                              heading_yup, place)
-from common.io import DataError, atomic_torch_save, atomic_write_text, load_torch, seed_everything
+from common.io import DataError, atomic_torch_save, atomic_write_text, file_digest, load_torch, seed_everything
 from common.policy import LocomotionPolicy, load_policy
 from common.tf_bundle import read_tf_bundle
 from common.trajectories import FPS, GeneratorConfig, generate, rotate_xy
@@ -425,10 +426,7 @@ def train(cfg):
                     w.writeheader()
                 w.writerow(row)
             save_checkpoints(cfg, policy, actor_opt, critic_opt, it + 1, samples, wall, skills, ema)
-            for n in cfg.snapshots:
-                if it + 1 == min(n, cfg.iterations):
-                    shutil.copyfile(cfg.out, snapshot_path(cfg.out, n) + ".tmp")
-                    os.replace(snapshot_path(cfg.out, n) + ".tmp", snapshot_path(cfg.out, n))
+            keep_snapshots(cfg, it + 1)
             bar.set_postfix(sps=f"{row['samples_per_s']:.0f}", err=f"{row['track_error_m']:.2f}",
                             fall=f"{row['fall_rate']:.2f}", rollout=f"{t_roll:.1f}s")
     finally:
@@ -440,7 +438,18 @@ def train(cfg):
         if cfg.ema and ema is None:
             ema = {k: v.clone() for k, v in policy.state_dict().items()}
         save_checkpoints(cfg, policy, actor_opt, critic_opt, start, samples, wall0, skills, ema)
+        keep_snapshots(cfg, start, missing_only=True)
     return policy
+
+
+def keep_snapshots(cfg, iteration, missing_only=False):
+    """Copy <out> to the snapshot files due after `iteration` (`snapshots`; the last iteration's when
+    the run is shorter)."""
+    for n in cfg.snapshots:
+        path = snapshot_path(cfg.out, n)
+        if iteration == min(n, cfg.iterations) and not (missing_only and os.path.exists(path)):
+            shutil.copyfile(cfg.out, path + ".tmp")
+            os.replace(path + ".tmp", path)
 
 
 def snapshot_path(out, n):
@@ -480,8 +489,9 @@ def recipe_phases(cfg):
         p = make_config(Config, {**phase, "out": os.path.join(cfg.out_dir, name + ".pt"), "resume": True}, where)
         if any(not isinstance(n, int) or not 1 <= n <= p.iterations for n in p.snapshots):
             raise DataError(f"{where}: snapshots {list(p.snapshots)} must lie in 1..{p.iterations}")
-        if cfg.recipe_max_iterations > 0:
-            p = dataclasses.replace(p, iterations=min(p.iterations, cfg.recipe_max_iterations))
+        if cfg.recipe_max_iterations > 0:                       # a cut run also starts its average within it
+            cut = min(p.iterations, cfg.recipe_max_iterations)
+            p = dataclasses.replace(p, iterations=cut, ema_start=min(p.ema_start, max(cut - 1, 0)))
         made[name] = p.out
         made.update({f"{name}_it{n}": snapshot_path(p.out, n) for n in p.snapshots})
         phases.append((name, p))
@@ -490,12 +500,14 @@ def recipe_phases(cfg):
 
 def run_recipe(cfg):
     """Train the recipe's phases in order. A phase whose <out> holds its iterations (and snapshots)
-    is skipped; one cut short resumes from <out>.resume.pt; one made with other settings stops the
-    recipe. Writes <out_dir>/recipe.csv (a row per phase) and prints the total wall time."""
+    is skipped; one cut short resumes from <out>.resume.pt; one whose inputs (init_from, fast_from,
+    slow_from) are not the files it was trained from (sha256 in <out>.inputs.json) starts again; one
+    made with other settings stops the recipe. Writes <out_dir>/recipe.csv (a row per phase) and prints
+    the total wall time."""
     phases = recipe_phases(cfg)
     os.makedirs(cfg.out_dir, exist_ok=True)
     atomic_write_text(os.path.join(cfg.out_dir, "recipe.yaml"), open(cfg.recipe).read())
-    t0, rows, retrained = time.time(), [], set()
+    t0, rows = time.time(), []
     for k, (name, p) in enumerate(phases):
         done, same = None, lambda c: {**c, "iterations": p.iterations, "resume": True} == dataclasses.asdict(p)
         for path in (p.out + ".resume.pt", p.out):
@@ -506,16 +518,18 @@ def run_recipe(cfg):
                 done = load_torch(path)["iteration"] >= p.iterations and all(
                     os.path.exists(snapshot_path(p.out, n)) for n in p.snapshots)
                 break
-        if {p.init_from, p.fast_from, p.slow_from} & retrained:    # an input changed: start it again
+        inputs = json.dumps({src: file_digest(src) for src in (p.init_from, p.fast_from, p.slow_from) if src})
+        record = p.out + ".inputs.json"                         # the sha256 of the inputs it was trained from
+        if done is not None and (not os.path.exists(record) or open(record).read() != inputs):
             for path in (p.out, p.out + ".resume.pt", *(snapshot_path(p.out, n) for n in p.snapshots)):
-                if os.path.exists(path):
+                if os.path.exists(path):                        # an input changed: start it again
                     os.remove(path)
             done = False
         print(f"recipe: phase {k + 1}/{len(phases)} '{name}': " + ("done, skipped" if done else
               f"{p.iterations} iterations -> {p.out}"))
         if not done:
+            atomic_write_text(record, inputs)
             train(p)
-            retrained |= {p.out, *(snapshot_path(p.out, n) for n in p.snapshots)}
         ck = load_torch(p.out)
         rows.append({"phase": name, "iterations": ck["iteration"], "samples": ck["samples"],
                      "wall_s": round(ck["wall_s"], 1), "out": p.out})

@@ -649,8 +649,8 @@ def test_recipe_chains_phases_skips_finished_ones_and_restarts_what_follows_a_ch
     rows = run()                                                        # the whole recipe: walk resumes to 2
     assert [(r["phase"], r["iterations"]) for r in rows] == [("walk", 2), ("fast", 1), ("both", 0)]
     assert len(open(os.path.join(out_dir, "walk.pt.csv")).read().strip().splitlines()) == 1 + 2
-    assert len(open(os.path.join(out_dir, "fast.pt.csv")).read().strip().splitlines()) == 1 + 1   # started again
-    assert os.path.getmtime(os.path.join(out_dir, "both.pt")) > stamp["both.pt"]
+    assert os.path.getmtime(os.path.join(out_dir, "fast.pt")) == stamp["fast.pt"]    # its input walk_it1 is unchanged
+    assert os.path.getmtime(os.path.join(out_dir, "both.pt")) > stamp["both.pt"]      # walk.pt changed: made again
     assert open(os.path.join(out_dir, "recipe.csv")).readline().strip() == "phase,iterations,samples,wall_s,out"
     with pytest.raises(DataError, match="other settings than phase 'walk'"):
         train_locomotion.main(["--recipe", _tiny_recipe(tmp_path, [{"name": "walk", "iterations": 2, "seed": 5}]),
