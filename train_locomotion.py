@@ -509,15 +509,14 @@ def run_recipe(cfg):
     atomic_write_text(os.path.join(cfg.out_dir, "recipe.yaml"), open(cfg.recipe).read())
     t0, rows = time.time(), []
     for k, (name, p) in enumerate(phases):
-        done, same = None, lambda c: {**c, "iterations": p.iterations, "resume": True} == dataclasses.asdict(p)
-        for path in (p.out + ".resume.pt", p.out):
-            if os.path.exists(path):
-                if not same(load_torch(path).get("config", {})):
-                    raise DataError(f"{path}: made with other settings than phase '{name}' of {cfg.recipe}; "
-                                    f"delete it or choose another --out-dir")
-                done = load_torch(path)["iteration"] >= p.iterations and all(
-                    os.path.exists(snapshot_path(p.out, n)) for n in p.snapshots)
-                break
+        done = None                                             # None: nothing of it on disk yet
+        path = next((f for f in (p.out + ".resume.pt", p.out) if os.path.exists(f)), None)
+        if path:
+            ck = load_torch(path)
+            if {**ck.get("config", {}), "iterations": p.iterations, "resume": True} != dataclasses.asdict(p):
+                raise DataError(f"{path}: made with other settings than phase '{name}' of {cfg.recipe}; "
+                                f"delete it or choose another --out-dir")
+            done = ck["iteration"] >= p.iterations and all(os.path.exists(snapshot_path(p.out, n)) for n in p.snapshots)
         inputs = json.dumps({src: file_digest(src) for src in (p.init_from, p.fast_from, p.slow_from) if src})
         record = p.out + ".inputs.json"                         # the sha256 of the inputs it was trained from
         if done is not None and (not os.path.exists(record) or open(record).read() != inputs):
