@@ -7,7 +7,7 @@ Writes  <out>               poses .npz (schema POSES, README "File formats")
         <out>.report.json   fitting error per joint, swaps fixed
         <out>.config.yaml   the resolved config
 
-Steps, per person sequence:
+Steps:
 1. map the source joints onto SMPL-24 names (common/skeletons.py); joints the source lacks are
    NaN for now and marked derived;
 2. left/right swap fix (seed A.1): frames where left and right joints are swapped are detected as
@@ -25,11 +25,23 @@ Steps, per person sequence:
    track, so a val/test track with no cue so far keeps its labels. Train keeps the whole-track
    rule (central differences, Viterbi backtracked over the whole track);
 3. derive the missing joints geometrically (skeletons.derive_missing);
-4. fit a skeleton with SMPL topology: per-person rest offsets (bone lengths and directions),
-   per-frame local joint rotations (6D parametrisation) and root position, by least squares
-        min  sum_j w_j |FK(offsets, R, root)_j - target_j|^2
-             + lambda_rot |R - I|^2 + lambda_off |offsets - offsets_init|^2
-   with w_j = 1 for joints the source has and `w_derived` for derived ones (Adam, full batch).
+4. fit a skeleton with SMPL topology: rest offsets (bone lengths and directions), per-frame local
+   joint rotations (6D parametrisation) and root position, by least squares (Adam, full batch)
+        min  sum_rows c_i [sum_j w_j |FK(offsets_i, R_i, root_i)_j - target_ij|^2 + lambda_rot mean_{j>0} |R_ij - I|^2]
+             + lambda_off mean_{persons, joints} |offsets - offsets_init|^2
+   with w_j = 1 for joints the source has and `w_derived` for derived ones, in two stages:
+     a. train rows, c_i = 1/N_train: offsets_i = the person's offsets, fitted jointly with all its
+        train frames from offsets_init = template directions x the person's median bone lengths
+        over its train rows (the whole-track rule); the train persons only, so that nothing of
+        val/test (not even their number of rows or persons) reaches (a);
+     b. val/test rows (CAUSAL_SPLITS), c_i = 1: the offsets of a row (person p, frame f) are fixed,
+        not fitted: per bone, the direction of the mean over the train persons of their offsets
+        fitted in (a) (the template directions when the file has no train rows, e.g. a zero-shot
+        conversion of held-out data only) x the running median of the bone's length over p's
+        val/test rows with frames <= f. With c_i = 1 a row's rotations and root, Adam's
+        per-parameter steps included, follow from its own target and offsets only: a val/test
+        frame's pose depends on the train data and on frames <= it only. The stored skeleton of
+        such a person is that of its last val/test frame (the median over its val/test track).
 The output pose is the fitted skeleton: pelvis-relative joints (world axes, z up), the pelvis
 trajectory, and the local rotations (quaternions w x y z; rest pose = skeletons.TEMPLATE_REST).
 """
@@ -171,18 +183,18 @@ def rot6d_to_mat(x):
     return torch.stack([b1, b2, torch.cross(b1, b2, dim=-1)], -1)
 
 
-def fit_skeleton(target, person_index, n_persons, weights, cfg):
-    """target (N, 24, 3) complete SMPL-24 targets; person_index (N,) in [0, P).
-    Returns joints (N, 24, 3), local rotations (N, 24, 3, 3), offsets (P, 24, 3)."""
+def _adam_fit(target, weights, c, off0, person_index, fit_offsets, cfg):
+    """Adam (full batch) of per-row local rotations and root positions, and if fit_offsets of the
+    offsets off (K, 24, 3) from off0, to targets (n, 24, 3); row i uses off[person_index[i]]:
+        min  sum_i c_i [sum_j w_j |FK(off_i, R_i, root_i)_j - target_ij|^2 + lambda_rot mean_j |R_ij - I|^2]
+             + lambda_off mean_k |off_k - off0_k|^2   (if fit_offsets)
+    Rotations start at the rest pose turned to the hips' yaw. Returns joints (n, 24, 3), local
+    rotations (n, 24, 3, 3), off (K, 24, 3)."""
     y = torch.as_tensor(target, dtype=torch.float64)
     w = torch.as_tensor(weights, dtype=torch.float64)
+    c = torch.as_tensor(c, dtype=torch.float64)
     pi = torch.as_tensor(person_index)
-    parents = SMPL24_PARENTS
-    # init: offsets = template directions x each person's median bone lengths; root yaw from hips
-    bone = np.linalg.norm(target - target[:, [max(p, 0) for p in parents]], axis=-1)   # (N, 24)
-    length = np.stack([np.median(bone[person_index == k], 0) for k in range(n_persons)])
-    tdir = TEMPLATE_OFFSETS / (np.linalg.norm(TEMPLATE_OFFSETS, axis=-1, keepdims=True) + 1e-12)
-    off0 = torch.as_tensor(tdir[None] * length[:, :, None])
+    off0 = torch.as_tensor(off0, dtype=torch.float64)
     left = target[:, IDX["left_hip"]] - target[:, IDX["right_hip"]]
     yaw = np.arctan2(-left[:, 0], left[:, 1])
     r6 = torch.zeros(len(y), 24, 6, dtype=torch.float64)
@@ -191,22 +203,74 @@ def fit_skeleton(target, person_index, n_persons, weights, cfg):
     r6[:, 0, 3], r6[:, 0, 4] = torch.as_tensor(-np.sin(yaw)), torch.as_tensor(np.cos(yaw))
     r6.requires_grad_(True)
     root = y[:, 0].clone().requires_grad_(True)
-    off = off0.clone().requires_grad_(True)
+    off = off0.clone().requires_grad_(fit_offsets)
     eye = torch.eye(3, dtype=torch.float64)
-    opt = torch.optim.Adam([r6, root, off], lr=cfg.lr)
-    for _ in tqdm(range(cfg.fit_iters), desc="fit SMPL-24", leave=False):
+    opt = torch.optim.Adam([r6, root] + ([off] if fit_offsets else []), lr=cfg.lr)
+
+    def fk():
         rot = rot6d_to_mat(r6)
-        joints, _ = forward_kinematics(parents, off[pi], rot, root)
-        loss = ((((joints - y) ** 2).sum(-1) * w).sum(-1).mean()
-                + cfg.lambda_rot * ((rot[:, 1:] - eye) ** 2).sum((-1, -2)).mean()
-                + cfg.lambda_off * ((off - off0) ** 2).sum(-1).mean())
+        return forward_kinematics(SMPL24_PARENTS, off[pi], rot, root)[0], rot
+
+    for _ in tqdm(range(cfg.fit_iters), desc="fit SMPL-24", leave=False):
+        joints, rot = fk()
+        row = ((((joints - y) ** 2).sum(-1) * w).sum(-1)
+               + cfg.lambda_rot * ((rot[:, 1:] - eye) ** 2).sum((-1, -2)).mean(-1))   # (n,)
+        loss = (c * row).sum()
+        if fit_offsets:
+            loss = loss + cfg.lambda_off * ((off - off0) ** 2).sum(-1).mean()
         opt.zero_grad()
         loss.backward()
         opt.step()
     with torch.no_grad():
-        rot = rot6d_to_mat(r6)
-        joints, _ = forward_kinematics(parents, off[pi], rot, root)
+        joints, rot = fk()
     return joints.numpy(), rot.numpy(), off.detach().numpy()
+
+
+def _direction(v):   # unit vectors, 0 for 0
+    return v / (np.linalg.norm(v, axis=-1, keepdims=True) + 1e-12)
+
+
+def fit_skeleton(target, person_index, n_persons, held_out, frame, weights, cfg):
+    """Step 4. target (N, 24, 3) complete SMPL-24 targets; person_index (N,) in [0, P); held_out (N,)
+    bool, the val/test rows; frame (N,) their frames.
+    Two stages: 1. the train rows, with each person's offsets fitted from template directions x its
+    median train bone lengths (c_i = 1/N_train; train persons only); 2. the val/test rows (c_i = 1), with fixed offsets: per
+    bone, the direction of the mean over the train persons of their fitted offsets (the template's
+    when there are no train rows) x the running median, in frame order, of the bone's length over
+    the person's val/test rows with frame <= the row's.
+    Returns joints (N, 24, 3), local rotations (N, 24, 3, 3), offsets (P, 24, 3): a person's fitted
+    offsets, or for a person with val/test rows those of its last val/test frame (also when it has
+    train rows: those were posed with its fitted offsets)."""
+    n = len(target)
+    parents = [max(p, 0) for p in SMPL24_PARENTS]
+    bone = np.linalg.norm(target - target[:, parents], axis=-1)   # (N, 24), 0 for the root
+    tdir = _direction(TEMPLATE_OFFSETS)
+    joints, rot = np.zeros((n, 24, 3)), np.zeros((n, 24, 3, 3))
+    offsets = np.zeros((n_persons, 24, 3))
+    # 1. train: offsets_init = template directions x each train person's median train bone lengths
+    train = np.flatnonzero(~held_out)
+    trained, t_index = np.unique(person_index[train], return_inverse=True)   # train persons, (N_train,)
+    if len(train):
+        length = np.stack([np.median(bone[train[t_index == k]], 0) for k in range(len(trained))])   # (P_train, 24)
+        joints[train], rot[train], offsets[trained] = _adam_fit(
+            target[train], weights, np.full(len(train), 1.0 / len(train)), tdir[None] * length[:, :, None],
+            t_index, True, cfg)
+    # 2. val/test: fixed offsets, directions from the train persons, running-median lengths
+    held = np.flatnonzero(held_out)
+    if not len(held):
+        return joints, rot, offsets
+    direction = _direction(offsets[trained].mean(0)) if len(trained) else tdir   # (24, 3)
+    running = np.zeros((n, 24))   # (N, 24) each val/test row's running-median bone lengths
+    for k in np.unique(person_index[held]):
+        r = held[person_index[held] == k]
+        r = r[np.argsort(frame[r], kind="stable")]                      # frame order
+        upto = np.searchsorted(frame[r], frame[r], side="right")        # rows with frame <= f
+        running[r] = [np.median(bone[r[:m]], 0) for m in upto]
+        offsets[k] = direction * running[r[-1], :, None]                # its last val/test frame
+    joints[held], rot[held], _ = _adam_fit(
+        target[held], weights, np.ones(len(held)), direction[None] * running[held, :, None],
+        np.arange(len(held)), False, cfg)
+    return joints, rot, offsets
 
 
 # ---------------------------------------------------------------- main
@@ -231,8 +295,8 @@ def convert(cfg):
     if not valid.any():
         raise DataError(f"{cfg.input}: no row has a valid pose")
     swapped = np.zeros(n, bool)
+    held_out = np.isin(tracks["split"], CAUSAL_SPLITS)
     if cfg.swap_fix:
-        held_out = np.isin(tracks["split"], CAUSAL_SPLITS)
         for causal in (False, True):   # train: whole track; val/test: frames up to each frame
             rows = np.flatnonzero(valid & (held_out == causal))
             if not len(rows):
@@ -247,7 +311,8 @@ def convert(cfg):
     rows = np.flatnonzero(valid)
     persons, person_index = np.unique(tracks["person"][rows], return_inverse=True)
     weights = np.where(direct, 1.0, cfg.w_derived)
-    joints, rot, offsets = fit_skeleton(target[rows], person_index, len(persons), weights, cfg)
+    joints, rot, offsets = fit_skeleton(target[rows], person_index, len(persons), held_out[rows],
+                                         tracks["frame"][rows], weights, cfg)
 
     pose = np.zeros((n, 24, 3)); pelvis = np.zeros((n, 3)); quat = np.tile([1.0, 0, 0, 0], (n, 24, 1))
     err = np.zeros((n, 24))

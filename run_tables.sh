@@ -13,7 +13,8 @@
 #   bash run_tables.sh figures    the README's demo figures from the committed predictor (after run_all.sh)
 #   bash run_tables.sh eth_ucy_zero_shot   zero-shot LocoVal filter of a 20-head predictor per
 #                                 leave-one-out split (alpha = 0, trained to early stopping), the paper's
-#                                 rule and ours (median) at lambda_ 0.75-0.85; LOCOVALS / TAG as below
+#                                 rule and ours (median) at lambda_ 0.75-0.85, judged by the traj_vel LocoVal and by
+#                                 our velocity-aware one (eth_ucy_zero_shot_velocity.md); LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
 #                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
@@ -265,17 +266,29 @@ eth_ucy_zero_shot() {
             [ "$seed" = 0 ] && figures=(--figures "$out/figures$TAG" --figure-lambda 0.5)
             $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel.pt" \
                 --lambdas "[0.75, 0.8, 0.85]" --filter-rule median --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics$TAG.json"
+            # the same heads judged by our velocity-aware LocoVal (docs/experiments.md V8), where DIR has one
+            [ -f "$LOCOVALS/locoval_traj_vel_velocity.pt" ] &&
+                $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel_velocity.pt" \
+                    --lambdas "[0.75, 0.8, 0.85]" --filter-rule median --true-fps "$true_fps" --out "$out/metrics_velocity$TAG.json"
         done
     done
-    # the table: every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
-    for scene in eth hotel univ zara1 zara2; do
-        for seed in ${SEEDS_TABLE:-$SEEDS}; do
-            names+=("$scene"); files+=("out/tables/eth_ucy/$scene/seed$seed/metrics$TAG.json")
+    # the tables (one per LocoVal): every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
+    local judge label
+    for judge in "" _velocity; do
+        [ -f "$LOCOVALS/locoval_traj_vel$judge.pt" ] || continue
+        names=(); files=(); label="the traj_vel LocoVal ($LOCOVALS)"
+        [ -n "$judge" ] && label="our velocity-aware traj_vel LocoVal ($LOCOVALS/locoval_traj_vel_velocity.pt)"
+        for scene in eth hotel univ zara1 zara2; do
+            for seed in ${SEEDS_TABLE:-$SEEDS}; do
+                names+=("$scene"); files+=("out/tables/eth_ucy/$scene/seed$seed/metrics$judge$TAG.json")
+            done
         done
+        local f missing=""
+        for f in "${files[@]}"; do [ -f "$f" ] || missing=$f; done
+        if [ -n "$missing" ]; then echo "run_tables: no $missing (rerun with its seed in SEEDS): table$judge skipped"; continue; fi
+        (IFS=,; $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out "$(results_dir)/eth_ucy_zero_shot$judge$TAG.md" \
+            --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0; configs/htp_eth_ucy.yaml: to early stopping), filtered zero-shot by $label with the paper's rule and ours (median); seeds ${SEEDS_TABLE:-$SEEDS}")
     done
-    local IFS=,
-    $PY evaluate.py table --metrics "[${files[*]}]" --names "[${names[*]}]" --out "$(results_dir)/eth_ucy_zero_shot$TAG.md" \
-        --title "ETH/UCY test splits, 20-head trajectory-only predictor (alpha = 0; configs/htp_eth_ucy.yaml: to early stopping), filtered zero-shot by the traj_vel LocoVal ($LOCOVALS) with the paper's rule and ours (median); seeds ${SEEDS_TABLE:-$SEEDS}"
     if [ -z "$TAG" ]; then     # the README's figure: ADE of the heads per LocoVal score bin, zara1 seed 0
         mkdir -p "$RESULTS/figures"
         cp out/tables/eth_ucy/zara1/seed0/figures/ade_by_score.png "$RESULTS/figures/eth_ucy_zara1_ade_by_score.png"

@@ -6,7 +6,7 @@ from common.io import DataError, atomic_save_npz
 from common.kinematics import axis_rotation
 from common.readers import make_tracks
 from common.schema import load
-from common.skeletons import LR, SMPL24, map_to_smpl
+from common.skeletons import LR, SMPL24, SMPL24_PARENTS, TEMPLATE_OFFSETS, map_to_smpl
 from conftest import shared
 from fixtures import smpl_to
 from test_readers import bvh_text
@@ -133,6 +133,107 @@ def test_convert_keeps_the_whole_track_rule_on_train_only(tmp_path, walk_smpl):
     plain, causal = _fix(target, root, False, direct), _fix(target, root, True, direct)
     assert not np.array_equal(plain, causal)
     assert np.array_equal(poses["swap_fixed"], np.r_[plain, causal, causal])   # train, val, test
+
+
+def _noisy_walks(walk, splits, frames=20):
+    """One person per split, each the walk clip's first frames (30 fps) with its own 1 cm noise on
+    the joints, so that bone lengths vary from frame to frame: a tracks dict."""
+    rng = np.random.default_rng(1)
+    joints = np.concatenate([walk[:frames] + rng.normal(0, 0.01, (frames, 24, 3)) for _ in splits])
+    person = np.repeat(np.arange(len(splits)), frames)
+    return make_tracks(person, np.tile(np.arange(frames), len(splits)), joints[:, 0, :2], "s",
+                       np.asarray(splits)[person], 30.0, "smpl24", joints)
+
+
+def _convert_tracks(tmp_path, tracks, name):
+    path = tmp_path / f"{name}.npz"
+    atomic_save_npz(path, **tracks)
+    return convert_poses.convert(convert_poses.Config(input=str(path), fit_iters=50))[0]
+
+
+def _bones(joints):
+    """Bone lengths |joint - parent| (N, 23) of joints (N, 24, 3)."""
+    return np.linalg.norm(joints[:, 1:] - joints[:, SMPL24_PARENTS[1:]], axis=-1)
+
+
+def test_causal_fit_ignores_later_frames(tmp_path, walk_smpl):
+    """val/test: a row's fitted pose is the same when the val/test tracks are cut right after it,
+    also when the cut removes a whole val/test person (one that starts later) and with train rows."""
+    tracks = _noisy_walks(walk_smpl, ["train", "val", "test"])
+    tracks["frame"] = tracks["frame"] + np.where(tracks["split"] == "test", 10, 0)   # test person: frames 10-29
+    whole = _convert_tracks(tmp_path, tracks, "whole")
+    for t in (0, 4, 11, 15):
+        keep = (tracks["frame"] <= t) | (tracks["split"] == "train")
+        cut = _convert_tracks(tmp_path, {k: v[keep] if np.ndim(v) else v for k, v in tracks.items()}, f"cut{t}")
+        for key in ("pose", "pelvis", "rotations"):
+            assert np.allclose(cut[key], whole[key][keep], atol=1e-5), (t, key)
+
+
+def test_fit_offsets_fitted_per_person_on_train_running_median_on_val_test(tmp_path, walk_smpl):
+    tracks = _noisy_walks(walk_smpl, ["train", "val", "test"])
+    poses = _convert_tracks(tmp_path, tracks, "mixed")
+    assert not poses["swap_fixed"].any()                    # the fit's targets are the joints
+    target, fitted = _bones(tracks["joints"].astype(np.float64)), _bones(poses["pose"])
+    lengths = np.linalg.norm(poses["skeleton_offsets"][:, 1:], axis=-1)   # (P, 23)
+    for p in range(3):
+        rows = tracks["person"] == p
+        if p == 0:   # train: the person's offsets, fitted from its whole-track median bone lengths
+            assert np.allclose(fitted[rows], lengths[p], atol=1e-5)
+            assert np.abs(lengths[p] - np.median(target[rows], 0)).max() > 1e-3
+        else:        # val/test: fixed, the median over the frames up to each row
+            running = [np.median(target[rows][:i + 1], 0) for i in range(rows.sum())]
+            assert np.allclose(fitted[rows], running, atol=1e-5)
+            assert np.allclose(lengths[p], running[-1], atol=1e-6)
+    # train rows are fitted as when the file holds them alone: nothing of val/test reaches them
+    rows = tracks["person"] == 0
+    train = _convert_tracks(tmp_path, {k: v[rows] if np.ndim(v) else v for k, v in tracks.items()}, "train")
+    for key in ("pose", "pelvis", "rotations"):
+        assert np.allclose(poses[key][rows], train[key], atol=1e-12), key
+    assert np.allclose(poses["skeleton_offsets"][0], train["skeleton_offsets"][0], atol=1e-12)
+
+
+def _dirs(offsets):
+    """Unit bone directions (..., 23, 3) of skeleton offsets (..., 24, 3)."""
+    o = np.asarray(offsets, np.float64)[..., 1:, :]
+    return o / np.linalg.norm(o, axis=-1, keepdims=True)
+
+
+def test_val_test_directions_come_from_the_train_persons(tmp_path, walk_smpl):
+    tracks = _noisy_walks(walk_smpl, ["train", "train", "val"])
+    poses = _convert_tracks(tmp_path, tracks, "base")
+    off = poses["skeleton_offsets"].astype(np.float64)
+    mean = _dirs(off[:2].mean(0)[None])[0]              # the mean of the train persons' offsets
+    assert np.allclose(_dirs(off[2]), mean, atol=1e-5)
+    assert np.abs(_dirs(off[2]) - _dirs(TEMPLATE_OFFSETS)).max() > 1e-2
+    # other train data: other val/test directions, same running-median lengths
+    moved = tracks["joints"].copy()
+    moved[tracks["person"] == 0, SMPL24.index("spine1")] += np.float32([0.03, 0.0, 0.0])
+    other = _convert_tracks(tmp_path, {**tracks, "joints": moved}, "moved")
+    val = tracks["person"] == 2
+    assert np.abs(_dirs(other["skeleton_offsets"][2]) - _dirs(off[2])).max() > 1e-3
+    assert np.allclose(np.linalg.norm(other["skeleton_offsets"][2], axis=-1),
+                       np.linalg.norm(off[2], axis=-1), atol=1e-6)
+    assert np.abs(other["pose"][val] - poses["pose"][val]).max() > 1e-3
+    # no train rows (zero-shot): the template directions
+    alone = _convert_tracks(tmp_path, {k: v[val] if np.ndim(v) else v for k, v in tracks.items()}, "alone")
+    assert np.allclose(_dirs(alone["skeleton_offsets"][0]), _dirs(TEMPLATE_OFFSETS), atol=1e-5)
+
+
+def test_fit_running_median_in_frame_order(walk_smpl):
+    """fit_skeleton: val/test rows in any order give the same per-row fit (medians by frame)."""
+    tracks = _noisy_walks(walk_smpl, ["train", "val"], frames=12)
+    target = tracks["joints"].astype(np.float64)
+    held, cfg = tracks["split"] == "val", convert_poses.Config(fit_iters=20)
+    perm = np.r_[np.flatnonzero(~held), np.flatnonzero(held)[::-1]]   # val rows last frame first
+
+    def fit(order):
+        return convert_poses.fit_skeleton(target[order], tracks["person"][order], 2, held[order],
+                                          tracks["frame"][order], np.ones(24), cfg)
+
+    a, b = fit(np.arange(len(held))), fit(perm)
+    for x, y in zip(a[:2], b[:2]):
+        assert np.allclose(x[perm], y, atol=1e-9)
+    assert np.allclose(a[2], b[2], atol=1e-12)
 
 
 # ---------------------------------------------------------------- bad input
