@@ -9,6 +9,8 @@ heads: 20
 loss: min
 alpha: 0.0
 emloco_min_speed: 0.0
+train_people: 0
+train_people_seed: 0
 locoval: checkpoints/locoval_traj_vel_pose.pt
 lambda_: 0.8
 d_model: 64
@@ -22,6 +24,7 @@ p_frame: 0.1
 p_location: 0.1
 rotate: true
 epochs: 60
+patience: 0
 batch: 64
 lr: 0.0001
 grad_clip: 1.0
