@@ -500,7 +500,8 @@ def recipe_phases(cfg):
 
 def run_recipe(cfg):
     """Train the recipe's phases in order. A phase whose <out> holds its iterations (and snapshots)
-    is skipped; one cut short resumes from <out>.resume.pt; one whose inputs (init_from, fast_from,
+    is skipped; one cut short resumes from <out>.resume.pt; one with more iterations than asked for
+    stops the recipe; one whose inputs (init_from, fast_from,
     slow_from) are not the files it was trained from (sha256 in <out>.inputs.json) starts again; one
     made with other settings stops the recipe. Writes <out_dir>/recipe.csv (a row per phase) and prints
     the total wall time."""
@@ -524,6 +525,9 @@ def run_recipe(cfg):
                 if os.path.exists(path):                        # an input changed: start it again
                     os.remove(path)
             done = False
+        elif done is not None and ck["iteration"] > p.iterations:    # never a longer phase than asked for
+            raise DataError(f"{path}: {ck['iteration']} iterations, more than the {p.iterations} of phase '{name}' "
+                            f"of {cfg.recipe}; delete it (and what follows) to train it to {p.iterations}")
         print(f"recipe: phase {k + 1}/{len(phases)} '{name}': " + ("done, skipped" if done else
               f"{p.iterations} iterations -> {p.out}"))
         if not done:

@@ -655,6 +655,9 @@ def test_recipe_chains_phases_skips_finished_ones_and_restarts_what_follows_a_ch
     with pytest.raises(DataError, match="other settings than phase 'walk'"):
         train_locomotion.main(["--recipe", _tiny_recipe(tmp_path, [{"name": "walk", "iterations": 2, "seed": 5}]),
                                "--out-dir", out_dir])
+    with pytest.raises(DataError, match="walk.pt.resume.pt: 2 iterations, more than the 1 of phase .walk."):
+        train_locomotion.main(["--recipe", _tiny_recipe(tmp_path, [{"name": "walk", "iterations": 1, "snapshots": [1]}]),
+                               "--out-dir", out_dir])                  # fewer than on disk: never the longer one
 
 
 @pytest.mark.parametrize("phases, msg", [
