@@ -185,14 +185,14 @@ def rot6d_to_mat(x):
 
 def _adam_fit(target, weights, c, off0, person_index, fit_offsets, cfg):
     """Adam (full batch) of per-row local rotations and root positions, and if fit_offsets of the
-    offsets off (K, 24, 3) from off0, to targets (n, 24, 3); row i uses off[person_index[i]]:
-        min  sum_i c_i [sum_j w_j |FK(off_i, R_i, root_i)_j - target_ij|^2 + lambda_rot mean_j |R_ij - I|^2]
+    offsets off (K, 24, 3) from off0, to targets (n, 24, 3); row i uses off[person_index[i]]; c, one
+    weight of every row:
+        min  c sum_i [sum_j w_j |FK(off_i, R_i, root_i)_j - target_ij|^2 + lambda_rot mean_j |R_ij - I|^2]
              + lambda_off mean_k |off_k - off0_k|^2   (if fit_offsets)
     Rotations start at the rest pose turned to the hips' yaw. Returns joints (n, 24, 3), local
     rotations (n, 24, 3, 3), off (K, 24, 3)."""
     y = torch.as_tensor(target, dtype=torch.float64)
     w = torch.as_tensor(weights, dtype=torch.float64)
-    c = torch.as_tensor(c, dtype=torch.float64)
     pi = torch.as_tensor(person_index)
     off0 = torch.as_tensor(off0, dtype=torch.float64)
     left = target[:, IDX["left_hip"]] - target[:, IDX["right_hip"]]
@@ -215,7 +215,7 @@ def _adam_fit(target, weights, c, off0, person_index, fit_offsets, cfg):
         joints, rot = fk()
         row = ((((joints - y) ** 2).sum(-1) * w).sum(-1)
                + cfg.lambda_rot * ((rot[:, 1:] - eye) ** 2).sum((-1, -2)).mean(-1))   # (n,)
-        loss = (c * row).sum()
+        loss = c * row.sum()
         if fit_offsets:
             loss = loss + cfg.lambda_off * ((off - off0) ** 2).sum(-1).mean()
         opt.zero_grad()
@@ -234,8 +234,8 @@ def fit_skeleton(target, person_index, n_persons, held_out, frame, weights, cfg)
     """Step 4. target (N, 24, 3) complete SMPL-24 targets; person_index (N,) in [0, P); held_out (N,)
     bool, the val/test rows; frame (N,) their frames.
     Two stages: 1. the train rows, with each person's offsets fitted from template directions x its
-    median train bone lengths (c_i = 1/N_train; train persons only); 2. the val/test rows (c_i = 1), with fixed offsets: per
-    bone, the direction of the mean over the train persons of their fitted offsets (the template's
+    median train bone lengths (c_i = 1/N_train; train persons only); 2. the val/test rows (c_i = 1),
+    with fixed offsets: per bone, the direction of the mean over the train persons of their fitted offsets (the template's
     when there are no train rows) x the running median, in frame order, of the bone's length over
     the person's val/test rows with frame <= the row's.
     Returns joints (N, 24, 3), local rotations (N, 24, 3, 3), offsets (P, 24, 3): a person's fitted
@@ -253,7 +253,7 @@ def fit_skeleton(target, person_index, n_persons, held_out, frame, weights, cfg)
     if len(train):
         length = np.stack([np.median(bone[train[t_index == k]], 0) for k in range(len(trained))])   # (P_train, 24)
         joints[train], rot[train], offsets[trained] = _adam_fit(
-            target[train], weights, np.full(len(train), 1.0 / len(train)), tdir[None] * length[:, :, None],
+            target[train], weights, 1.0 / len(train), tdir[None] * length[:, :, None],
             t_index, True, cfg)
     # 2. val/test: fixed offsets, directions from the train persons, running-median lengths
     held = np.flatnonzero(held_out)
@@ -268,7 +268,7 @@ def fit_skeleton(target, person_index, n_persons, held_out, frame, weights, cfg)
         running[r] = [np.median(bone[r[:m]], 0) for m in upto]
         offsets[k] = direction * running[r[-1], :, None]                # its last val/test frame
     joints[held], rot[held], _ = _adam_fit(
-        target[held], weights, np.ones(len(held)), direction[None] * running[held, :, None],
+        target[held], weights, 1.0, direction[None] * running[held, :, None],
         np.arange(len(held)), False, cfg)
     return joints, rot, offsets
 

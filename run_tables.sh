@@ -251,7 +251,7 @@ check_eth_ucy() {
 
 eth_ucy_zero_shot() {
     check_eth_ucy
-    local names=() files=()
+    local names=() files=() judge judges=("" _velocity)   # the traj_vel LocoVal, ours (velocity-aware)
     for scene in eth hotel univ zara1 zara2; do
         for seed in $SEEDS; do
             local out=out/tables/eth_ucy/$scene/seed$seed
@@ -264,17 +264,18 @@ eth_ucy_zero_shot() {
             local true_fps=0 figures=()
             [ "$scene" = eth ] && true_fps=4.1666667
             [ "$seed" = 0 ] && figures=(--figures "$out/figures$TAG" --figure-lambda 0.5)
-            $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel.pt" \
-                --lambdas "[0.75, 0.8, 0.85]" --filter-rule median --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics$TAG.json"
-            # the same heads judged by our velocity-aware LocoVal (docs/experiments.md V8), where DIR has one
-            [ -f "$LOCOVALS/locoval_traj_vel_velocity.pt" ] &&
-                $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel_velocity.pt" \
-                    --lambdas "[0.75, 0.8, 0.85]" --filter-rule median --true-fps "$true_fps" --out "$out/metrics_velocity$TAG.json"
+            # judged by the traj_vel LocoVal and, where DIR has one, our velocity-aware one (docs/experiments.md V8)
+            for judge in "${judges[@]}"; do
+                [ -f "$LOCOVALS/locoval_traj_vel$judge.pt" ] || continue
+                $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel$judge.pt" \
+                    --lambdas "[0.75, 0.8, 0.85]" --filter-rule median --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics$judge$TAG.json"
+                figures=()                                     # the figures of the first judge only
+            done
         done
     done
     # the tables (one per LocoVal): every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
-    local judge label
-    for judge in "" _velocity; do
+    local label
+    for judge in "${judges[@]}"; do
         [ -f "$LOCOVALS/locoval_traj_vel$judge.pt" ] || continue
         names=(); files=(); label="the traj_vel LocoVal ($LOCOVALS)"
         [ -n "$judge" ] && label="our velocity-aware traj_vel LocoVal ($LOCOVALS/locoval_traj_vel_velocity.pt)"
