@@ -7,7 +7,8 @@
 #   bash run_tables.sh humanoid_val   the recipe's humanoid (RECIPE_HUMANOID, default out/humanoid/locomotion.pt:
 #                                 train_locomotion.py --recipe configs/locomotion_recipe.yaml) beside the committed
 #                                 one on the validation case files (the val recordings, generated, standing) (~6 min)
-#   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds
+#   bash run_tables.sh demo       EmLoco vs alpha = 0 on the demo data (K = 1 and K = 20; alpha 0.1 and 1), 3 seeds;
+#                                 the K = 20 heads' speed and motion primitives (demo_k20_motion.md)
 #   bash run_tables.sh demo_bound   the Bayes lower bound of the demo's K = 1 error beside the K = 1 sweep,
 #                                 and which of the two the pose LocoVal scores higher (needs `demo` first; ~30 s)
 #   bash run_tables.sh figures    the README's demo figures from the committed predictor (after run_all.sh)
@@ -143,6 +144,10 @@ demo() {
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --alphas "$SWEEP" --seeds "[0, 1, 2]" \
         --sweep-dir out/tables/demo_k20 --resume true
     cp out/tables/demo_k20/table.md "$RESULTS/demo_k20.md"
+    # head speed and motion primitives of the K = 20 heads (do they exploit the LocoVal?)
+    motion_tables "$RESULTS/demo_k20_motion.md" "Demo test split, K = 20, 60 epochs, seeds 0-2; mean score by the %s LocoVal" \
+        "pose:checkpoints/locoval_traj_vel_pose.pt" "alpha = 0:out/tables/demo_k20/alpha0" \
+        "alpha = 0.1:out/tables/demo_k20/alpha0.1" "alpha = $ALPHA:out/tables/demo_k20/alpha$ALPHA"
 }
 
 demo_bound() {
