@@ -242,7 +242,7 @@ def metrics_table(cfg):
     heads and the ground truth, chi-square of the motion primitives, mean LocoVal score; kind
     'locomotion': per name, success, no fall, mean error and plausibility of rollouts. Files that
     share a name are seeds of one row: mean ± std over them; the `mean` row averages the names per
-    seed first."""
+    seed first (names 'scene: predictor' give one `mean: predictor` row per predictor)."""
     if not cfg.metrics:
         raise DataError("table: give --metrics [a.json, b.json, ...]")
     if cfg.kind not in ("filter", "motion", "locomotion"):
@@ -267,8 +267,14 @@ def metrics_table(cfg):
         raise DataError("table: the metrics files were made with different filter lambdas or rules")
     values = {n: np.array([[v for _, v in f] for f in g], float) for n, g in groups.items()}  # (S, rows, cols)
     seeds = {len(v) for v in values.values()}
-    if cfg.mean and len(values) - len(parts) > 1 and len(seeds) == 1:   # per seed, the mean over names
-        values["mean"] = np.mean([v for n, v in values.items() if n not in parts], 0)
+    if cfg.mean and len(seeds) == 1:                      # per seed, the mean over names; names
+        by = {}                                           # 'scene: predictor' average per predictor
+        for n, v in values.items():
+            if n not in parts:
+                by.setdefault(n.split(": ", 1)[1] if ": " in n else "", []).append(v)
+        for predictor, vs in by.items():
+            if len(vs) > 1:
+                values["mean" + (f": {predictor}" if predictor else "")] = np.mean(vs, 0)
     spread = max(len(v) for v in values.values()) > 1
     integer = []
     if cfg.kind == "locomotion":

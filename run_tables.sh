@@ -16,12 +16,15 @@
 #                                 leave-one-out split (alpha = 0, trained to early stopping), the paper's
 #                                 rule and ours (median) at lambda_ 0.75-0.85, judged by the traj_vel LocoVal and by
 #                                 our velocity-aware one (eth_ucy_zero_shot_velocity.md); LOCOVALS / TAG as below
-#   bash run_tables.sh eth_ucy_emloco      EmLoco vs alpha = 0 on zara1 and hotel, 20 heads, 3 seeds;
-#                                 alpha chosen per scene on its validation split (seed 0 of 0.03-1);
+#   bash run_tables.sh eth_ucy_emloco      EmLoco against the converged baseline (eth_ucy_zero_shot's predictors
+#                                 are its alpha = 0) on the five splits, 20 heads, seeds SEEDS; alpha chosen per
+#                                 scene on its validation split (seed 0 of 0.1 and 1): one table of displacement,
+#                                 head speed and motion-primitive chi-square (eth_ucy_emloco.md, and judged by our
+#                                 velocity-aware LocoVal: eth_ucy_emloco_velocity.md) (20 trainings of 10-20 min each);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
 #                                 out/tables/eth_ucy_emloco_x_<scene> (an experiment: tables in out/tables/);
 #                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py);
-#                                 EXTRA_ALPHA= (empty): no alpha = $ALPHA runs beside the chosen alpha
+#                                 EXTRA_ALPHA=a: alpha = a also at SEEDS beside the chosen alpha (default none)
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
 #   bash run_tables.sh cmu        AMASS-style mocap (seed B.1 / Table 8) on the CMU clips: 30 fps,
 #                                 12 + 30 frames, 20 heads, EmLoco vs alpha = 0 with the filter, 3 seeds
@@ -54,12 +57,12 @@ CMU_MOCAP=${CMU_MOCAP:-../shared/data/cmu_mocap}
 RESULTS=${RESULTS:-out/results}         # where the final tables go (results = the committed copies)
 ALPHA=${ALPHA:-1}                       # the chosen EmLoco weight (see results/demo_alpha.md)
 ROUNDS=${ROUNDS:-4}                     # demo_exploit: hard-negative rounds
-SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot: the seeds trained (one predictor per seed and split)
-SCENES=${SCENES:-zara1 hotel}           # eth_ucy_emloco / eth_ucy_ensemble: the scenes (one run each may go in parallel)
+SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot / _emloco: the seeds trained (one predictor per seed and split)
+SCENES=${SCENES:-eth hotel univ zara1 zara2}   # eth_ucy_emloco: the leave-one-out splits run
 LOCOVALS=${LOCOVALS:-checkpoints}       # eth_ucy_zero_shot / _emloco: the folder of the traj_vel LocoVal to train against ...
 TAG=${TAG:-}                            # ... and a suffix of its run folders and results files (an experiment)
 MIN_SPEED=${MIN_SPEED:-0}               # eth_ucy_emloco: train_htp.py --emloco-min-speed (0 = the seed's loss)
-EXTRA_ALPHA=${EXTRA_ALPHA-$ALPHA}       # eth_ucy_emloco: the alpha also run at 3 seeds beside the chosen one (empty: none)
+EXTRA_ALPHA=${EXTRA_ALPHA:-}           # eth_ucy_emloco: an alpha also run at SEEDS beside the chosen one (empty: none)
 PEOPLE=${PEOPLE:-6 12}                  # demo_small: the numbers of train-split people ...
 DRAWS=${DRAWS:-0}                       # ... and the seeds that draw them
 EPOCHS=${EPOCHS:-180}                   # demo_long: the epochs of its K = 1 sweep
@@ -194,14 +197,15 @@ demo_ablations() {
 }
 
 # motion_tables OUT TITLE "LABEL:LOCOVAL ..." "NAME:BASE" ...: the test predictions of each run
-# (checkpoints BASE_seed0-2.pt) scored by each LocoVal; one motion table per LocoVal (head speed,
+# (checkpoints BASE_seed0-2.pt, or BASE.pt with {seed} in BASE replaced) scored by each LocoVal; one motion table per LocoVal (head speed,
 # motion-primitive chi-square, mean score), written to OUT with %s replaced by its LABEL
 motion_tables() {
     local out=$1 title=$2 judges=$3 names=() bases=() run seed base judge
     shift 3
     for run in "$@"; do
         for seed in 0 1 2; do
-            base="${run#*:}_seed$seed"
+            base="${run#*:}"
+            if [[ $base == *"{seed}"* ]]; then base=${base//"{seed}"/$seed}; else base=${base}_seed$seed; fi
             $PY evaluate.py htp --checkpoint "$base.pt" --out "$base.pred.npz"
             for judge in $judges; do
                 $PY evaluate.py metrics --predictions "$base.pred.npz" --locoval "${judge#*:}" --out "$base.metrics_${judge%%:*}.json"
@@ -254,6 +258,34 @@ check_eth_ucy() {
     [ -d "$ETH_UCY" ] || { echo "run_tables: ETH/UCY not found at $ETH_UCY (set ETH_UCY=...)"; exit 1; }
 }
 
+# score_eth_ucy CKPT SCENE PRED PREFIX FIGURES: CKPT's test predictions (PRED), judged by the traj_vel
+# LocoVal of $LOCOVALS and, where it has one, our velocity-aware one (docs/experiments.md V8): PREFIX<judge>$TAG.json,
+# the paper's rule and ours (median) at lambda_ 0.75-0.85; the first judge's figures in FIGURES ('' = none).
+# Without FIGURES, a file already made from the same inputs and newer than them is kept (delete it to rescore)
+score_eth_ucy() {
+    local ckpt=$1 scene=$2 pred=$3 prefix=$4 figures=() judge lv true_fps=0 keep=true
+    [ -n "$5" ] && figures=(--figures "$5" --figure-lambda 0.5) && keep=false
+    # eth: its rows are 0.24 s apart, not 0.4 s (README, "ETH/UCY"): the LocoVal scores its
+    # predictions on the real time axis (true fps 25 / 6), continued at constant velocity to 4.8 s
+    [ "$scene" = eth ] && true_fps=4.1666667
+    $keep && up_to_date "$pred" "checkpoint: $ckpt" "$ckpt" || $PY evaluate.py htp --checkpoint "$ckpt" --out "$pred"
+    for judge in "" _velocity; do
+        lv="$LOCOVALS/locoval_traj_vel$judge.pt"
+        [ -f "$lv" ] || continue
+        $keep && up_to_date "$prefix$judge$TAG.json" "locoval: $lv" "$pred" "$lv" ||
+            $PY evaluate.py metrics --predictions "$pred" --locoval "$lv" --lambdas "[0.75, 0.8, 0.85]" \
+                --filter-rule median --true-fps "$true_fps" "${figures[@]}" --out "$prefix$judge$TAG.json"
+        figures=()                                     # the figures of the first judge only
+    done
+}
+
+up_to_date() {   # up_to_date FILE LINE INPUT...: FILE was made with LINE in its .config.yaml and is newer than every INPUT
+    local f=$1 line=$2 i
+    shift 2
+    [ -f "$f" ] && grep -qxF "$line" "$f.config.yaml" 2>/dev/null || return 1
+    for i in "$@"; do [ -f "$i" ] && [ "$f" -nt "$i" ] || return 1; done
+}
+
 eth_ucy_zero_shot() {
     check_eth_ucy
     local names=() files=() judge judges=("" _velocity)   # the traj_vel LocoVal, ours (velocity-aware)
@@ -263,19 +295,9 @@ eth_ucy_zero_shot() {
             mkdir -p "$out"
             $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" --seed "$seed" \
                 --out "$out/htp.pt" --resume true
-            $PY evaluate.py htp --checkpoint "$out/htp.pt" --out "$out/pred.npz"
-            # eth: its rows are 0.24 s apart, not 0.4 s (README, "ETH/UCY"): the LocoVal scores its
-            # predictions on the real time axis (true fps 25 / 6), continued at constant velocity to 4.8 s
-            local true_fps=0 figures=()
-            [ "$scene" = eth ] && true_fps=4.1666667
-            [ "$seed" = 0 ] && figures=(--figures "$out/figures$TAG" --figure-lambda 0.5)
-            # judged by the traj_vel LocoVal and, where DIR has one, our velocity-aware one (docs/experiments.md V8)
-            for judge in "${judges[@]}"; do
-                [ -f "$LOCOVALS/locoval_traj_vel$judge.pt" ] || continue
-                $PY evaluate.py metrics --predictions "$out/pred.npz" --locoval "$LOCOVALS/locoval_traj_vel$judge.pt" \
-                    --lambdas "[0.75, 0.8, 0.85]" --filter-rule median --true-fps "$true_fps" "${figures[@]}" --out "$out/metrics$judge$TAG.json"
-                figures=()                                     # the figures of the first judge only
-            done
+            local figures=""
+            [ "$seed" = 0 ] && figures="$out/figures$TAG"
+            score_eth_ucy "$out/htp.pt" "$scene" "$out/pred.npz" "$out/metrics" "$figures"
         done
     done
     # the tables (one per LocoVal): every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
@@ -301,51 +323,74 @@ eth_ucy_zero_shot() {
     fi
 }
 
-eth_ucy_emloco() {
+eth_ucy_emloco() {   # EmLoco against the converged baseline: its alpha = 0 rows are eth_ucy_zero_shot's predictors
     check_eth_ucy
-    local scene
+    local scene seed judge names=() chosen_by="" base=() seeds
+    seeds="[$(echo $SEEDS | sed 's/ /, /g')]"
     for scene in $SCENES; do
-        local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen
-        # alpha chosen on the validation split: seed 0 of each alpha (out/tables/eth_ucy_alpha_<scene>.md),
-        # the alpha > 0 of lowest validation minADE, then 3 seeds of alpha = 0, it and $EXTRA_ALPHA
+        for seed in $SEEDS; do
+            [ -f "out/tables/eth_ucy/$scene/seed$seed/htp.pt" ] ||
+                { echo "run_tables: no out/tables/eth_ucy/$scene/seed$seed/htp.pt: run bash run_tables.sh eth_ucy_zero_shot first (alpha = 0)"; exit 1; }
+        done
+    done
+    for scene in $SCENES; do
+        local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen alphas a
+        # alpha chosen on the validation split: seed 0 of alpha 0.1 and 1 (out/tables/eth_ucy_alpha${TAG}_<scene>.md),
+        # the one of lowest validation minADE; then SEEDS of it and of $EXTRA_ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0, 0.03, 0.1, 0.3${EXTRA_ALPHA:+, $EXTRA_ALPHA}]" --seeds "[0]" \
+            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0.1, 1]" --seeds "[0]" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "out/tables/eth_ucy_alpha${TAG}_$scene.md"
-        chosen=$($PY -c 'import json, sys; runs = [r for r in json.load(open(sys.argv[1]))["runs"] if r["alpha"] > 0]
+        chosen=$($PY -c 'import json, sys; runs = json.load(open(sys.argv[1]))["runs"]
 print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
         echo "run_tables: $scene: alpha = $chosen chosen on validation"
-        local alphas="0, $chosen" runs=("alpha = 0:$dir/alpha0" "alpha = $chosen (chosen on validation):$dir/alpha$chosen")
-        if [ -n "$EXTRA_ALPHA" ] && [ "$chosen" != "$EXTRA_ALPHA" ]; then
-            alphas="$alphas, $EXTRA_ALPHA"; runs+=("alpha = $EXTRA_ALPHA:$dir/alpha$EXTRA_ALPHA")
-        fi
+        chosen_by="$chosen_by${chosen_by:+, }$scene $chosen"
+        alphas=$chosen
+        [ -n "$EXTRA_ALPHA" ] && [ "$chosen" != "$EXTRA_ALPHA" ] && alphas="$alphas, $EXTRA_ALPHA"
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[$alphas]" --seeds "[0, 1, 2]" \
+            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[$alphas]" --seeds "$seeds" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
-        cp "$dir/table.md" "$(results_dir)/eth_ucy_emloco${TAG}_$scene.md"
-        # head speed and motion primitives of the same checkpoints (is the gain an exploit?)
-        motion_tables "$(results_dir)/eth_ucy_emloco${TAG}_${scene}_motion.md" \
-            "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s LocoVal" \
-            "traj_vel:$LOCOVALS/locoval_traj_vel.pt" "${runs[@]}"
+        for seed in $SEEDS; do
+            local zero="out/tables/eth_ucy/$scene/seed$seed"
+            score_eth_ucy "$zero/htp.pt" "$scene" "$zero/pred.npz" "$zero/metrics" ""
+            names+=("'$scene: alpha = 0'"); base+=("$zero/metrics")
+            for a in $chosen $EXTRA_ALPHA; do       # (an EXTRA_ALPHA that is the chosen one: the same runs twice)
+                local run="$dir/alpha${a}_seed$seed"
+                score_eth_ucy "$run.pt" "$scene" "$run.pred.npz" "$run.metrics" ""
+                base+=("$run.metrics")
+            done
+            names+=("'$scene: alpha chosen on validation'")
+            [ -n "$EXTRA_ALPHA" ] && names+=("'$scene: alpha = $EXTRA_ALPHA'")
+        done
+    done
+    # one table per judge: per scene and, averaged over the scenes per seed, per predictor (mean ± std over seeds)
+    for judge in "" _velocity; do
+        [ -f "$LOCOVALS/locoval_traj_vel$judge.pt" ] || continue
+        local files=() label="the LocoVal trained against" b
+        [ -n "$judge" ] && label="our velocity-aware traj_vel LocoVal (not trained against)"
+        for b in "${base[@]}"; do files+=("$b$judge$TAG.json"); done
+        (IFS=,; $PY evaluate.py table --kind motion --row-label "scene: predictor" --metrics "[${files[*]}]" --names "[${names[*]}]" \
+            --out "$(results_dir)/eth_ucy_emloco$judge$TAG.md" \
+            --title "ETH/UCY test splits, K = 20, trained to early stopping (configs/htp_eth_ucy.yaml), seeds $SEEDS; EmLoco against $LOCOVALS/locoval_traj_vel.pt, alpha chosen on validation ($chosen_by); mean score by $label")
     done
 }
 
 eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (after eth_ucy_emloco)
     check_eth_ucy
     local scene
-    for scene in $SCENES; do
-        [ -f "out/tables/eth_ucy_emloco_$scene/alpha${ALPHA}_seed0.pt" ] || { echo "run_tables: run bash run_tables.sh eth_ucy_emloco first"; exit 1; }
+    for scene in zara1 hotel; do
+        [ -f "out/tables/eth_ucy_emloco_$scene/alpha${ALPHA}_seed2.pt" ] || { echo "run_tables: run EXTRA_ALPHA=$ALPHA SCENES=\"zara1 hotel\" bash run_tables.sh eth_ucy_emloco first"; exit 1; }
     done
     [ -f out/locoval_ensemble/locoval_traj_vel.pt ] || $PY train_locoval.py --config configs/train_locoval_ensemble.yaml
-    for scene in $SCENES; do
+    for scene in zara1 hotel; do
         local ref="out/tables/eth_ucy_emloco_$scene" dir="out/tables/eth_ucy_ensemble_$scene"
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
             --locoval out/locoval_ensemble/locoval_traj_vel.pt --alphas "[$ALPHA]" --seeds "[0, 1, 2]" \
             --sweep-dir "$dir" --resume true
         motion_tables "out/tables/eth_ucy_ensemble_${scene}_%s.md" \
-            "$scene test split, K = 20, 6 epochs, seeds 0-2; mean score by the %s traj_vel LocoVal" \
+            "$scene test split, K = 20, to early stopping, seeds 0-2; mean score by the %s traj_vel LocoVal" \
             "committed:checkpoints/locoval_traj_vel.pt ensemble:out/locoval_ensemble/locoval_traj_vel.pt" \
-            "alpha = 0:$ref/alpha0" "alpha = $ALPHA (committed LocoVal):$ref/alpha$ALPHA" \
+            "alpha = 0:out/tables/eth_ucy/$scene/seed{seed}/htp" "alpha = $ALPHA (committed LocoVal):$ref/alpha$ALPHA" \
             "alpha = $ALPHA (ensemble of 5 LocoVals):$dir/alpha$ALPHA"
     done
 }
@@ -376,7 +421,7 @@ eth_ucy_velocity() {   # experiment (docs/experiments.md V9): zara1, seed 0, EmL
         done
         $PY evaluate.py table --kind motion --row-label predictor --mean false --metrics "[$(IFS=,; echo "${files[*]}")]" \
             --names "[$(IFS=,; echo "${names[*]}")]" --out "out/tables/eth_ucy_velocity_$judge.md" \
-            --title "zara1 validation split, K = 20, 6 epochs, seed 0; mean score by the $judge LocoVal"
+            --title "zara1 validation split, K = 20, to early stopping, seed 0; mean score by the $judge LocoVal"
     done
 }
 
@@ -428,5 +473,5 @@ case "${1:-}" in
     benchmarks) benchmarks; readme ;;
     all) humanoid; demo; demo_bound; figures; eth_ucy_zero_shot; eth_ucy_emloco; cmu; benchmarks; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {humanoid|humanoid_val|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {humanoid|humanoid_val|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble|eth_ucy_velocity}"; exit 2 ;;
 esac

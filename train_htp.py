@@ -216,7 +216,7 @@ def train(cfg):
     model = build_model(model_cfg).to(device)
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     gen = torch.Generator().manual_seed(cfg.seed)
-    start, best, best_state, rows, best_epoch, stopped = 0, float("inf"), None, [], 0, False
+    start, best, best_state, rows, best_epoch, stopped, finished = 0, float("inf"), None, [], 0, False, False
     resume_path = cfg.out + ".resume.pt"
     if cfg.resume and os.path.exists(resume_path):
         ck = load_torch(resume_path)
@@ -230,6 +230,9 @@ def train(cfg):
         start, best, best_state, rows = ck["epoch"], ck["best"], ck["best_state"], ck["rows"]
         best_epoch = ck.get("best_epoch", start)          # (older files: patience counts from the resume)
         stopped = cfg.patience > 0 and start - best_epoch >= cfg.patience   # with this run's patience
+        if (stopped or start >= cfg.epochs) and os.path.exists(cfg.out):     # finished: kept as it is
+            saved = load_torch(cfg.out)                                         # (if it is this run's end)
+            finished = saved.get("epochs") == len(rows) and saved.get("best_epoch") == best_epoch
         if rank == 0:
             print(f"train_htp: resuming {resume_path} at epoch {start}")
     net = torch.nn.parallel.DistributedDataParallel(model) if world > 1 else model
@@ -279,7 +282,7 @@ def train(cfg):
             atomic_write_text(cfg.out + ".csv", buf.getvalue())
         if stopped:
             break
-    if rank == 0:
+    if rank == 0 and not finished:
         atomic_torch_save({"kind": "htp", "config": dataclasses.asdict(model_cfg), "model": best_state,
                            "best_val": best, "best_epoch": best_epoch, "epochs": len(rows), "locoval": cfg.locoval,
                            "locoval_sha": locoval_sha}, cfg.out)

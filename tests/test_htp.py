@@ -230,6 +230,12 @@ def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
     resumed = list(csv.DictReader(open(part / "htp.pt.csv")))
     strip = lambda rs: [{k: v for k, v in r.items() if k != "seconds"} for r in rs]
     assert strip(resumed) == strip(rows)
+    assert load_htp(str(part / "htp.pt"))[1]["epochs"] == 6
+    # a finished run whose checkpoint is not its end (killed before the last save): written again
+    ck3 = torch.load(part / "htp.pt", weights_only=False)
+    torch.save({**ck3, "epochs": 3}, part / "htp.pt")
+    train_htp.main(_args(part, data, epochs=6, alpha=0.5, locoval=lv, heads=2, lr=3e-3, resume="true"))
+    assert load_htp(str(part / "htp.pt"))[1]["epochs"] == 6
     # resuming an EmLoco run against another LocoVal stops with a message (alpha = 0 never reads it)
     other = _locoval(str(tmp_path / "other.pt"), "traj_vel")
     with pytest.raises(DataError, match="trained against another LocoVal"):
@@ -251,8 +257,10 @@ def test_early_stopping_with_patience_stops_and_stays_stopped(data, tmp_path, mo
     assert [r["val_ADE"] for r in rows] == ["0.5", "0.4", "0.45", "0.41", "0.43"]   # 3 epochs without gain
     ck = torch.load(tmp_path / "htp.pt", weights_only=False)
     assert ck["best_epoch"] == 2 and ck["best_val"] == 0.4 and ck["epochs"] == 5
-    train_htp.main(_args(tmp_path, data, epochs=8, patience=3, resume="true"))     # a finished run
+    mtimes = [os.stat(tmp_path / f).st_mtime_ns for f in ("htp.pt", "htp.pt.config.yaml")]
+    train_htp.main(_args(tmp_path, data, epochs=8, patience=3, resume="true"))     # a finished run: kept
     assert len(list(csv.DictReader(open(tmp_path / "htp.pt.csv")))) == 5
+    assert [os.stat(tmp_path / f).st_mtime_ns for f in ("htp.pt", "htp.pt.config.yaml")] == mtimes
 
 
 def _md_rows(text):

@@ -136,6 +136,13 @@ def test_metrics_command_with_a_locoval(tmp_path):
     rows = [r for r in table.splitlines() if r.startswith("| ")]
     assert len(rows) == 2 + 3 and rows[0].count(" |") == 11 and rows[2].count(" |") == 11
     assert f"{out['mean_speed']['pred']:.3f}" in rows[2] and f"{out['chi_square']['speed']:.3f}" in rows[2]
+    # names 'scene: predictor': one mean row per predictor, averaged over the scenes
+    table = evaluate.main(["table", "--metrics", f"[{tmp_path / 'm.json'}, {tmp_path / 'm2.json'}, {tmp_path / 'm.json'}]",
+                           "--names", "['s1: p', 's2: p', 's1: q']", "--kind", "motion", "--out", str(tmp_path / "t4.md")])
+    rows = [r for r in table.splitlines() if r.startswith("| ")][2:]
+    assert [r.split(" | ")[0] for r in rows] == ["| s1: p", "| s2: p", "| s1: q", "| mean: p"]
+    mean_score = (out["plausibility_mean"] + out2["plausibility_mean"]) / 2
+    assert rows[-1].endswith(f"| {mean_score:.3f} |")
 
 
 @pytest.mark.parametrize("case,msg", [("missing", "missing key"), ("shape", "expected \\(N, K, T, 2\\)"),
