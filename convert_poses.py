@@ -231,13 +231,9 @@ def _direction(v):   # unit vectors, 0 for 0
 
 
 def fit_skeleton(target, person_index, n_persons, held_out, frame, weights, cfg):
-    """Step 4. target (N, 24, 3) complete SMPL-24 targets; person_index (N,) in [0, P); held_out (N,)
+    """Step 4 (module docstring: a. train rows fitted, b. val/test rows posed causally on fixed
+    offsets). target (N, 24, 3) complete SMPL-24 targets; person_index (N,) in [0, P); held_out (N,)
     bool, the val/test rows; frame (N,) their frames.
-    Two stages: 1. the train rows, with each person's offsets fitted from template directions x its
-    median train bone lengths (c_i = 1/N_train; train persons only); 2. the val/test rows (c_i = 1),
-    with fixed offsets: per bone, the direction of the mean over the train persons of their fitted offsets (the template's
-    when there are no train rows) x the running median, in frame order, of the bone's length over
-    the person's val/test rows with frame <= the row's.
     Returns joints (N, 24, 3), local rotations (N, 24, 3, 3), offsets (P, 24, 3): a person's fitted
     offsets, or for a person with val/test rows those of its last val/test frame (also when it has
     train rows: those were posed with its fitted offsets)."""

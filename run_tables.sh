@@ -20,7 +20,7 @@
 #                                 are its alpha = 0) on the five splits, 20 heads, seeds SEEDS; alpha chosen per
 #                                 scene on its validation split (seed 0 of 0.1 and 1): one table of displacement,
 #                                 head speed and motion-primitive chi-square (eth_ucy_emloco.md, and judged by our
-#                                 velocity-aware LocoVal: eth_ucy_emloco_velocity.md) (20 trainings of 10-20 min each);
+#                                 velocity-aware LocoVal: eth_ucy_emloco_velocity.md) (20 trainings of 4-20 min each);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
 #                                 out/tables/eth_ucy_emloco_x_<scene> (an experiment: tables in out/tables/);
 #                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py);
@@ -57,6 +57,8 @@ CMU_MOCAP=${CMU_MOCAP:-../shared/data/cmu_mocap}
 RESULTS=${RESULTS:-out/results}         # where the final tables go (results = the committed copies)
 ALPHA=${ALPHA:-1}                       # the chosen EmLoco weight (see results/demo_alpha.md)
 ROUNDS=${ROUNDS:-4}                     # demo_exploit: hard-negative rounds
+JUDGES=("" _velocity)                   # ETH/UCY: the traj_vel LocoVals that score (locoval_traj_vel<judge>.pt):
+                                        # the seed's label and ours (velocity-aware, docs/experiments.md V8)
 SEEDS=${SEEDS:-0 1 2}                   # eth_ucy_zero_shot / _emloco: the seeds trained (one predictor per seed and split)
 SCENES=${SCENES:-eth hotel univ zara1 zara2}   # eth_ucy_emloco: the leave-one-out splits run
 LOCOVALS=${LOCOVALS:-checkpoints}       # eth_ucy_zero_shot / _emloco: the folder of the traj_vel LocoVal to train against ...
@@ -149,8 +151,8 @@ demo() {
     cp out/tables/demo_k20/table.md "$RESULTS/demo_k20.md"
     # head speed and motion primitives of the K = 20 heads (do they exploit the LocoVal?)
     motion_tables "$RESULTS/demo_k20_motion.md" "Demo test split, K = 20, 60 epochs, seeds 0-2; mean score by the %s LocoVal" \
-        "pose:checkpoints/locoval_traj_vel_pose.pt" "alpha = 0:out/tables/demo_k20/alpha0" \
-        "alpha = 0.1:out/tables/demo_k20/alpha0.1" "alpha = $ALPHA:out/tables/demo_k20/alpha$ALPHA"
+        "pose:checkpoints/locoval_traj_vel_pose.pt" "alpha = 0:out/tables/demo_k20/alpha0_seed{seed}" \
+        "alpha = 0.1:out/tables/demo_k20/alpha0.1_seed{seed}" "alpha = $ALPHA:out/tables/demo_k20/alpha${ALPHA}_seed{seed}"
 }
 
 demo_bound() {
@@ -197,15 +199,15 @@ demo_ablations() {
 }
 
 # motion_tables OUT TITLE "LABEL:LOCOVAL ..." "NAME:BASE" ...: the test predictions of each run
-# (checkpoints BASE_seed0-2.pt, or BASE.pt with {seed} in BASE replaced) scored by each LocoVal; one motion table per LocoVal (head speed,
-# motion-primitive chi-square, mean score), written to OUT with %s replaced by its LABEL
+# (checkpoints BASE.pt, {seed} in BASE replaced by 0, 1, 2) scored by each LocoVal; one motion table per
+# LocoVal (head speed, motion-primitive chi-square, mean score), written to OUT with %s replaced by its LABEL
 motion_tables() {
     local out=$1 title=$2 judges=$3 names=() bases=() run seed base judge
     shift 3
     for run in "$@"; do
         for seed in 0 1 2; do
             base="${run#*:}"
-            if [[ $base == *"{seed}"* ]]; then base=${base//"{seed}"/$seed}; else base=${base}_seed$seed; fi
+            base=${base//"{seed}"/$seed}
             $PY evaluate.py htp --checkpoint "$base.pt" --out "$base.pred.npz"
             for judge in $judges; do
                 $PY evaluate.py metrics --predictions "$base.pred.npz" --locoval "${judge#*:}" --out "$base.metrics_${judge%%:*}.json"
@@ -243,10 +245,10 @@ demo_exploit() {
             --locoval "out/locoval_hard$r/locoval_traj_vel_pose.pt" --sweep-dir "out/exp_hard${r}_k20" --resume true
         prev="out/exp_hard${r}_k20"
     done
-    local last="hard$ROUNDS" runs=("alpha = 0:out/tables/demo_k20/alpha0"
-        "alpha = $ALPHA (committed LocoVal):out/tables/demo_k20/alpha$ALPHA"
-        "alpha = $ALPHA (jagged-path LocoVal):out/exp_jagged_k20/alpha$ALPHA")
-    for r in $(seq 1 "$ROUNDS"); do runs+=("alpha = $ALPHA (hard negatives round $r):out/exp_hard${r}_k20/alpha$ALPHA"); done
+    local last="hard$ROUNDS" runs=("alpha = 0:out/tables/demo_k20/alpha0_seed{seed}"
+        "alpha = $ALPHA (committed LocoVal):out/tables/demo_k20/alpha${ALPHA}_seed{seed}"
+        "alpha = $ALPHA (jagged-path LocoVal):out/exp_jagged_k20/alpha${ALPHA}_seed{seed}")
+    for r in $(seq 1 "$ROUNDS"); do runs+=("alpha = $ALPHA (hard negatives round $r):out/exp_hard${r}_k20/alpha${ALPHA}_seed{seed}"); done
     motion_tables "out/tables/demo_exploit_%s.md" \
         "Demo test split, K = 20, 60 epochs, seeds 0-2; mean LocoVal score by the %s pose LocoVal" \
         "committed:checkpoints/locoval_traj_vel_pose.pt $last:out/locoval_$last/locoval_traj_vel_pose.pt" "${runs[@]}"
@@ -258,8 +260,8 @@ check_eth_ucy() {
     [ -d "$ETH_UCY" ] || { echo "run_tables: ETH/UCY not found at $ETH_UCY (set ETH_UCY=...)"; exit 1; }
 }
 
-# score_eth_ucy CKPT SCENE PRED PREFIX FIGURES: CKPT's test predictions (PRED), judged by the traj_vel
-# LocoVal of $LOCOVALS and, where it has one, our velocity-aware one (docs/experiments.md V8): PREFIX<judge>$TAG.json,
+# score_eth_ucy CKPT SCENE PRED PREFIX FIGURES: CKPT's test predictions (PRED), judged by each LocoVal of JUDGES
+# that $LOCOVALS has: PREFIX<judge>$TAG.json,
 # the paper's rule and ours (median) at lambda_ 0.75-0.85; the first judge's figures in FIGURES ('' = none).
 # Without FIGURES, a file already made from the same inputs and newer than them is kept (delete it to rescore)
 score_eth_ucy() {
@@ -269,7 +271,7 @@ score_eth_ucy() {
     # predictions on the real time axis (true fps 25 / 6), continued at constant velocity to 4.8 s
     [ "$scene" = eth ] && true_fps=4.1666667
     $keep && up_to_date "$pred" "checkpoint: $ckpt" "$ckpt" || $PY evaluate.py htp --checkpoint "$ckpt" --out "$pred"
-    for judge in "" _velocity; do
+    for judge in "${JUDGES[@]}"; do
         lv="$LOCOVALS/locoval_traj_vel$judge.pt"
         [ -f "$lv" ] || continue
         $keep && up_to_date "$prefix$judge$TAG.json" "locoval: $lv" "$pred" "$lv" ||
@@ -288,7 +290,7 @@ up_to_date() {   # up_to_date FILE LINE INPUT...: FILE was made with LINE in its
 
 eth_ucy_zero_shot() {
     check_eth_ucy
-    local names=() files=() judge judges=("" _velocity)   # the traj_vel LocoVal, ours (velocity-aware)
+    local names=() files=() judge
     for scene in eth hotel univ zara1 zara2; do
         for seed in $SEEDS; do
             local out=out/tables/eth_ucy/$scene/seed$seed
@@ -302,7 +304,7 @@ eth_ucy_zero_shot() {
     done
     # the tables (one per LocoVal): every scene with all seeds of SEEDS_TABLE (default: SEEDS), mean +- std over seeds
     local label
-    for judge in "${judges[@]}"; do
+    for judge in "${JUDGES[@]}"; do
         [ -f "$LOCOVALS/locoval_traj_vel$judge.pt" ] || continue
         names=(); files=(); label="the traj_vel LocoVal ($LOCOVALS)"
         [ -n "$judge" ] && label="our velocity-aware traj_vel LocoVal ($LOCOVALS/locoval_traj_vel_velocity.pt)"
@@ -364,7 +366,7 @@ print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
         done
     done
     # one table per judge: per scene and, averaged over the scenes per seed, per predictor (mean ± std over seeds)
-    for judge in "" _velocity; do
+    for judge in "${JUDGES[@]}"; do
         [ -f "$LOCOVALS/locoval_traj_vel$judge.pt" ] || continue
         local files=() label="the LocoVal trained against" b
         [ -n "$judge" ] && label="our velocity-aware traj_vel LocoVal (not trained against)"
@@ -390,8 +392,8 @@ eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (aft
         motion_tables "out/tables/eth_ucy_ensemble_${scene}_%s.md" \
             "$scene test split, K = 20, to early stopping, seeds 0-2; mean score by the %s traj_vel LocoVal" \
             "committed:checkpoints/locoval_traj_vel.pt ensemble:out/locoval_ensemble/locoval_traj_vel.pt" \
-            "alpha = 0:out/tables/eth_ucy/$scene/seed{seed}/htp" "alpha = $ALPHA (committed LocoVal):$ref/alpha$ALPHA" \
-            "alpha = $ALPHA (ensemble of 5 LocoVals):$dir/alpha$ALPHA"
+            "alpha = 0:out/tables/eth_ucy/$scene/seed{seed}/htp" "alpha = $ALPHA (committed LocoVal):$ref/alpha${ALPHA}_seed{seed}" \
+            "alpha = $ALPHA (ensemble of 5 LocoVals):$dir/alpha${ALPHA}_seed{seed}"
     done
 }
 

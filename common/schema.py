@@ -30,11 +30,8 @@ POSES = {
     "rotations": ("f", ("N", 24, 4), True),  # local joint rotations, quaternions w x y z
     "skeleton_person": ("i", ("P",), True),  # person id of each fitted skeleton
     "skeleton_offsets": ("f", ("P", 24, 3), True),  # rest-pose offsets of each joint from its parent
-        # [m]: train persons fitted on their train frames; val/test (causal) persons fixed, not fitted:
-        # per bone the direction of the mean of the train persons' offsets (template directions when
-        # there are no train rows) x the median bone length over the val/test track; each val/test
-        # frame is fitted with the median over frames <= it (convert_poses.py step 4); a person with
-        # rows in both: its train rows use its fitted offsets, the stored ones are its val/test skeleton
+        # [m]: fitted for train persons; for val/test persons fixed, their last val/test frame's
+        # causal skeleton (convert_poses.py step 4)
     "derived": ("b", (24,), True),           # True where the source lacks the joint
     "fit_error": ("f", ("N", 24), True),     # |fit - source| per joint [m] (derived: vs derived target)
     "swap_fixed": ("b", ("N",), True),       # True where the left/right swap fix changed the frame
