@@ -26,6 +26,8 @@
 #                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py);
 #                                 EXTRA_ALPHA=a: alpha = a also at SEEDS beside the chosen alpha (default none)
 #   bash run_tables.sh eth_ucy    both ETH/UCY tables
+#   bash run_tables.sh eth_ucy_bf16   eth_ucy_zero_shot's predictors retrained faster (configs/htp_eth_ucy_bf16.yaml:
+#                                 bf16, batch 512) beside them, seeds SEEDS: displacement, motion, epochs, time
 #   bash run_tables.sh cmu        AMASS-style mocap (seed B.1 / Table 8) on the CMU clips: 30 fps,
 #                                 12 + 30 frames, 20 heads, EmLoco vs alpha = 0 with the filter, 3 seeds
 #   bash run_tables.sh benchmarks   benchmarks/bench_*.py, side by side in one run (~5 min)
@@ -377,6 +379,51 @@ print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
     done
 }
 
+eth_ucy_bf16() {   # issue 34 item 1: the baseline trained faster (configs/htp_eth_ucy_bf16.yaml) beside it
+    check_eth_ucy
+    local scene seed names=() files=() runs=()
+    for scene in eth hotel univ zara1 zara2; do
+        for seed in $SEEDS; do
+            [ -f "out/tables/eth_ucy/$scene/seed$seed/htp.pt" ] ||
+                { echo "run_tables: no out/tables/eth_ucy/$scene/seed$seed/htp.pt: run bash run_tables.sh eth_ucy_zero_shot first"; exit 1; }
+        done
+    done
+    for scene in eth hotel univ zara1 zara2; do
+        for seed in $SEEDS; do
+            local zero=out/tables/eth_ucy/$scene/seed$seed out=out/tables/eth_ucy_bf16/$scene/seed$seed
+            mkdir -p "$out"
+            $PY train_htp.py --config configs/htp_eth_ucy_bf16.yaml --data "$ETH_UCY/$scene" --seed "$seed" \
+                --out "$out/htp.pt" --resume true
+            score_eth_ucy "$zero/htp.pt" "$scene" "$zero/pred.npz" "$zero/metrics" ""
+            score_eth_ucy "$out/htp.pt" "$scene" "$out/pred.npz" "$out/metrics" ""
+            names+=("'$scene: fp32, batch 128'" "'$scene: bf16, batch 512'")
+            files+=("$zero/metrics.json" "$out/metrics.json"); runs+=("$scene:fp32, batch 128:$zero" "$scene:bf16, batch 512:$out")
+        done
+    done
+    local table="$(results_dir)/eth_ucy_bf16.md"
+    (IFS=,; $PY evaluate.py table --kind motion --row-label "scene: training" --metrics "[${files[*]}]" --names "[${names[*]}]" \
+        --out "$table" --title "ETH/UCY test splits, K = 20, trained to early stopping, seeds $SEEDS: configs/htp_eth_ucy.yaml (fp32, batch 128, lr 5e-4) and configs/htp_eth_ucy_bf16.yaml (bf16, batch 512, lr 1e-3); mean score by checkpoints/locoval_traj_vel.pt")
+    # the runs' epochs and training time, from their CSVs (<out>.csv: one row per epoch, its seconds)
+    $PY - "$table" "${runs[@]}" <<'EOF'
+import csv, sys
+import numpy as np
+table, runs = sys.argv[1], [r.split(":", 2) for r in sys.argv[2:]]
+got = {}
+for scene, name, d in runs:
+    rows = list(csv.DictReader(open(f"{d}/htp.pt.csv")))
+    got.setdefault((scene, name), []).append((len(rows), sum(float(r["seconds"]) for r in rows) / 60))
+lines = ["", "Epochs (to early stopping) and training time per run, from each run's CSV (mean ± std over seeds):", "",
+         "| scene: training | epochs | training time [min] |", "| --- | --- | --- |"]
+for (scene, name), v in got.items():
+    e, t = np.array(v).T
+    lines.append(f"| {scene}: {name} | {e.mean():.1f} ± {e.std():.1f} | {t.mean():.1f} ± {t.std():.1f} |")
+for name in dict.fromkeys(n for _, n, _ in runs):
+    t = [np.mean([x[1] for x in v]) for (s, n), v in got.items() if n == name]
+    lines.append(f"| the five splits, one run each: {name} | | {np.sum(t):.1f} |")
+open(table, "a").write("\n".join(lines) + "\n")
+EOF
+}
+
 eth_ucy_ensemble() {   # experiment: EmLoco against a mean of five LocoVals (after eth_ucy_emloco)
     check_eth_ucy
     local scene
@@ -468,6 +515,7 @@ case "${1:-}" in
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
     eth_ucy_emloco) eth_ucy_emloco; readme ;;
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
+    eth_ucy_bf16) eth_ucy_bf16; readme ;;
     eth_ucy_ensemble) eth_ucy_ensemble ;;
     eth_ucy_velocity) eth_ucy_velocity ;;
     cmu) cmu; readme ;;
@@ -475,5 +523,5 @@ case "${1:-}" in
     benchmarks) benchmarks; readme ;;
     all) humanoid; demo; demo_bound; figures; eth_ucy_zero_shot; eth_ucy_emloco; cmu; benchmarks; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {humanoid|humanoid_val|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble|eth_ucy_velocity}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {humanoid|humanoid_val|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_bf16|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble|eth_ucy_velocity}"; exit 2 ;;
 esac

@@ -87,6 +87,8 @@ class Config:
     batch: int = 64                  # windows per step
     lr: float = 1e-4                 # Adam learning rate (the seed's)
     grad_clip: float = 1.0           # gradient norm clip
+    precision: str = "fp32"          # fp32 | bf16: the training step's forward pass in bfloat16 (torch.autocast:
+                                     # the matrix products; weights, Adam, the losses and validation stay fp32)
     device: str = "auto"             # auto | cpu | cuda
     out: str = "out/htp.pt"          # checkpoint (+ .csv per epoch, .config.yaml, .resume.pt)
     resume: bool = False             # continue from <out>.resume.pt (a finished run is kept)
@@ -196,6 +198,8 @@ def train(cfg):
     device = pick_device(cfg.device)
     if cfg.heads > 1 and cfg.loss not in ("min", "mean"):
         raise DataError(f"loss '{cfg.loss}': expected min or mean")
+    if cfg.precision not in ("fp32", "bf16"):
+        raise DataError(f"precision '{cfg.precision}': expected fp32 or bf16")
     obs_frames = cfg.obs_frames or cfg.obs_len
     if not 2 <= obs_frames <= cfg.obs_len:
         raise DataError(f"obs_frames {cfg.obs_frames}: needs 2 <= obs_frames <= obs_len ({cfg.obs_len})")
@@ -252,7 +256,8 @@ def train(cfg):
             inp = {k: v.to(device) for k, v in make_inputs(w["train"], idx.numpy(), obs_frames, use_pose).items()}
             if cfg.rotate:
                 inp = rotate_inputs(inp, torch.rand(len(idx), generator=gen).to(device) * 2 * np.pi)
-            pred = net(inp, training_masks(inp, cfg, gen))         # (B, K, Tp, 2)
+            with torch.autocast(device.type, torch.bfloat16, enabled=cfg.precision == "bf16"):
+                pred = net(inp, training_masks(inp, cfg, gen)).float()  # (B, K, Tp, 2)
             l_t = displacement_loss(pred, inp["gt"], cfg.loss)
             l_e, saturated = (emloco_loss(locoval, inp, pred, cfg.fps, cfg.emloco_min_speed) if cfg.alpha > 0
                               else (torch.zeros(()), float("nan")))

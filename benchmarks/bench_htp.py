@@ -2,7 +2,7 @@
 and inference latency per sample, side by side in one run, on the demo windows; then the peak
 memory (max RSS) of each stage, each run as its own process on the demo data.
 
-    python benchmarks/bench_htp.py [--data out/demo_poses_filtered.npz] [--eth-ucy DIR] [--steps 20] [--no-memory]
+    python benchmarks/bench_htp.py [--data out/demo_poses_filtered.npz] [--eth-ucy DIR] [--steps 20] [--repeats 2] [--no-memory]
 """
 import argparse
 import os
@@ -24,17 +24,17 @@ from common.locoval import load_locoval  # noqa: E402
 FIRST_TOKEN = common.htp.first_token
 
 
-def training_rate(w, obs_len, heads, locoval, steps, batch, plain=False):
-    """Training samples/s of the train_htp.py step on windows w. plain: the encoders' last layers
-    computed for every token (common/htp.py first_token_plain, the code before issue 34)."""
+def training_rate(w, obs_len, heads, locoval, steps, batch, plain=False, precision="fp32"):
+    """Training samples/s of the train_htp.py step on windows w. plain: PyTorch's encoder layers,
+    every token through the last one (common/htp.py first_token_plain, the code before issue 34)."""
     common.htp.first_token = common.htp.first_token_plain if plain else FIRST_TOKEN
     try:
-        return _rate(w, obs_len, heads, locoval, steps, batch)
+        return _rate(w, obs_len, heads, locoval, steps, batch, precision)
     finally:
         common.htp.first_token = FIRST_TOKEN
 
 
-def _rate(w, obs_len, heads, locoval, steps, batch):
+def _rate(w, obs_len, heads, locoval, steps, batch, precision):
     torch.manual_seed(0)
     model = HTPModel(obs_len, 12, heads=heads, dropout=0.0, use_pose="obs_pose" in w)
     opt = torch.optim.Adam(model.parameters(), lr=1e-4)
@@ -46,7 +46,8 @@ def _rate(w, obs_len, heads, locoval, steps, batch):
             t0 = time.perf_counter()
         inp = make_inputs(w, ix, obs_len)
         inp = train_htp.rotate_inputs(inp, torch.rand(len(ix), generator=gen) * 2 * np.pi)
-        pred = model(inp, train_htp.training_masks(inp, cfg, gen))
+        with torch.autocast("cpu", torch.bfloat16, enabled=precision == "bf16"):
+            pred = model(inp, train_htp.training_masks(inp, cfg, gen)).float()
         loss = train_htp.displacement_loss(pred, inp["gt"], "min")
         if locoval is not None:
             loss = loss + train_htp.emloco_loss(locoval, inp, pred, 2.5)[0]
@@ -73,7 +74,8 @@ def main():
     ap.add_argument("--locoval", default=os.path.join(REPO, "checkpoints", "locoval_traj_vel_pose.pt"))
     ap.add_argument("--eth-ucy", default=os.path.join(REPO, "..", "shared", "data", "eth_ucy", "zara1"),
                     help="a leave-one-out ETH/UCY folder for the ETH/UCY row (left out when absent)")
-    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--steps", type=int, default=20, help="timed steps at a row's old batch (new: as many samples)")
+    ap.add_argument("--repeats", type=int, default=2, help="old and new measured in turn this many times; the best kept")
     ap.add_argument("--no-memory", action="store_true")
     a = ap.parse_args()
     if not os.path.exists(a.data):
@@ -81,20 +83,26 @@ def main():
     demo = load_windows(a.data, "train", 9, 12, 2.5)
     locoval = load_locoval(a.locoval)
     print(f"HTP training step (train_htp.py: inputs, rotation, masks, forward, L_T (+ alpha L_E), backward, "
-          f"clip, Adam), {torch.get_num_threads()} threads; old = every token through the encoders' last layers, "
-          f"new = the first token only there (common/htp.py first_token), same weights and outputs:\n")
+          f"clip, Adam), {torch.get_num_threads()} threads; old = PyTorch's encoder layers, every token through "
+          f"the last one (the code before issue 34); new = the first token only there, attention written out "
+          f"(common/htp.py first_token), same weights and outputs; old is always fp32 at the row's first batch:\n")
     print("| data, setting | old samples/s | new samples/s | new / old |")
     print("| --- | --- | --- | --- |")
-    runs = [(f"demo ({len(demo['obs'])} windows, 9 + 12, poses), batch 64, K = {k}, {name}", demo, 9, k, lv, 64)
+    runs = [(f"demo ({len(demo['obs'])} windows, 9 + 12, poses), batch 64, K = {k}, {name}", demo, 9, k, lv, 64, 64, "fp32")
             for k in (1, 20) for name, lv in (("L_T", None), ("L_T + alpha L_E", locoval))]
     if os.path.isdir(a.eth_ucy):
         eth = load_windows(a.eth_ucy, "train", 8, 12, 2.5)
-        runs.append((f"ETH/UCY {os.path.basename(a.eth_ucy)} ({len(eth['obs'])} windows, 8 + 12, no poses), "
-                     "batch 128, K = 20, L_T (configs/htp_eth_ucy.yaml)", eth, 8, 20, None, 128))
+        name = f"ETH/UCY {os.path.basename(a.eth_ucy)} ({len(eth['obs'])} windows, 8 + 12, no poses), K = 20, L_T"
+        runs += [(f"{name}, batch 128 (configs/htp_eth_ucy.yaml)", eth, 8, 20, None, 128, 128, "fp32"),
+                 (f"{name}, new: bf16, batch 512 (configs/htp_eth_ucy_bf16.yaml)", eth, 8, 20, None, 128, 512, "bf16")]
     else:
         print(f"(no {a.eth_ucy}: the ETH/UCY row is left out)")
-    for name, w, obs_len, heads, lv, batch in runs:
-        old, new = (training_rate(w, obs_len, heads, lv, a.steps, batch, plain) for plain in (True, False))
+    for name, w, obs_len, heads, lv, batch_old, batch, precision in runs:
+        old, new = 0.0, 0.0
+        for _ in range(a.repeats):                 # in turn, so that a slow spell of the machine hits both
+            old = max(old, training_rate(w, obs_len, heads, lv, a.steps, batch_old, plain=True))
+            new = max(new, training_rate(w, obs_len, heads, lv, max(1, a.steps * batch_old // batch), batch,
+                                         precision=precision))
         print(f"| {name} | {old:.0f} | {new:.0f} | {new / old:.2f} |")
     w = demo
     print("\n| inference | ms per sample (batch 1) | ms per sample (batch 256) |")

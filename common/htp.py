@@ -18,10 +18,12 @@ cheaper on a CPU and keeps keypoint-level masking.) A social transformer then at
 primary's [CLS] and its neighbours' (trajectory only), and a head maps the primary's output to K
 futures (B, K, Tp, 2), relative to the last observed position.
 """
+import math
 import os
 
 import numpy as np
 import torch
+import torch.nn.functional as F
 from torch import nn
 
 from common.io import DataError, load_torch
@@ -95,6 +97,31 @@ def first_token_plain(encoder, x, mask):
     return encoder(x, src_key_padding_mask=mask)[:, 0]
 
 
+def attention(attn, q, x, mask):
+    """attn(q, x, x, key_padding_mask=mask, need_weights=False)[0] of an nn.MultiheadAttention,
+    written out: per head softmax(q_h k_h^T / sqrt(d_h) + mask) v_h, with q_h, k_h, v_h the head's
+    slices of attn's input projection of q, x, x, then attn's output projection.
+    q (N, Lq, d), x (N, L, d), mask (N, L) True = left out -> (N, Lq, d). On 9-token sequences
+    this is faster on a CPU than PyTorch's fused kernel (benchmarks/bench_htp.py)."""
+    N, Lq, d = q.shape
+    L, h = x.shape[1], attn.num_heads
+    W, b = attn.in_proj_weight, attn.in_proj_bias                                   # (3d, d), (3d,)
+    q = F.linear(q, W[:d], b[:d]).view(N, Lq, h, d // h).transpose(1, 2)            # (N, h, Lq, d_h)
+    k, v = F.linear(x, W[d:], b[d:]).view(N, L, 2, h, d // h).permute(2, 0, 3, 1, 4)  # 2 x (N, h, L, d_h)
+    s = (q @ k.transpose(-1, -2)) / math.sqrt(d // h)                                 # (N, h, Lq, L)
+    p = F.dropout(s.masked_fill(mask[:, None, None], float("-inf")).softmax(-1), attn.dropout, attn.training)
+    return attn.out_proj((p @ v).transpose(1, 2).reshape(N, Lq, d))
+
+
+def encoder_layer(layer, q, x, mask):
+    """A post-norm nn.TransformerEncoderLayer (PyTorch's default) for the queries q (N, Lq, d)
+    attending to x (N, L, d); q = x is the layer itself:
+        h = norm1(q + Attention(q; k, v = x)),  out = norm2(h + W2 relu(W1 h))"""
+    a = attention(layer.self_attn, q, x, mask)
+    h = layer.norm1(q + layer.dropout1(a))
+    return layer.norm2(h + layer.dropout2(layer.linear2(layer.dropout(layer.activation(layer.linear1(h))))))
+
+
 def first_token(encoder, x, mask):
     """encoder(x, src_key_padding_mask=mask)[:, 0], computed with the last layer for the first
     token only: x (N, L, d), mask (N, L) True = left out -> (N, d).
@@ -102,18 +129,13 @@ def first_token(encoder, x, mask):
     Only the first token's output is used ([CLS] in the CMT, the primary in the social
     transformer), and in the last layer no other token's output reaches it: there the other
     tokens give keys and values only, so their queries, attention output, feed-forward and norms
-    are skipped. Post-norm layer (PyTorch's default):
-        h = norm1(x_0 + Attention(q = x_0; k, v = x)),  out = norm2(h + W2 relu(W1 h))
-    Equal to first_token_plain to float rounding (tests/test_htp.py); for two layers of 9 tokens
-    it does ~1.6x fewer multiply-adds (benchmarks/bench_htp.py: old vs new)."""
+    are skipped (~1.6x fewer multiply-adds for two layers of 9 tokens). Equal to first_token_plain
+    to float rounding, values and gradients (tests/test_htp.py)."""
     assert encoder.norm is None and not encoder.layers[-1].norm_first, "first_token: post-norm layers only"
+    assert not mask[:, 0].any(), "first_token: the first token is never left out"
     for layer in encoder.layers[:-1]:
-        x = layer(x, src_key_padding_mask=mask)
-    last, q = encoder.layers[-1], x[:, :1]
-    a = last.self_attn(q, x, x, key_padding_mask=mask, need_weights=False)[0]
-    h = last.norm1(q + last.dropout1(a))
-    h = last.norm2(h + last.dropout2(last.linear2(last.dropout(last.activation(last.linear1(h))))))
-    return h[:, 0]
+        x = encoder_layer(layer, x, x, mask)
+    return encoder_layer(encoder.layers[-1], x[:, :1], x, mask)[:, 0]
 
 
 class HTPModel(nn.Module):

@@ -242,6 +242,24 @@ def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
         train_htp.main(_args(part, data, epochs=6, alpha=0.5, locoval=other, heads=2, resume="true"))
 
 
+def test_bf16_training_lowers_loss_repeats_and_keeps_fp32_weights(data, tmp_path, one_thread):
+    """precision bf16 (configs/htp_eth_ucy_bf16.yaml): the forward pass in bfloat16 trains, is
+    deterministic on a CPU, starts where fp32 starts, and saves fp32 weights."""
+    runs = {}
+    for name, precision in (("a", "bf16"), ("b", "bf16"), ("fp32", "fp32")):
+        (tmp_path / name).mkdir()
+        train_htp.main(_args(tmp_path / name, data, epochs=4, heads=2, lr=3e-3, precision=precision))
+        runs[name] = list(csv.DictReader(open(tmp_path / name / "htp.pt.csv")))
+    strip = lambda rs: [{k: v for k, v in r.items() if k != "seconds"} for r in rs]
+    assert strip(runs["a"]) == strip(runs["b"])
+    assert float(runs["a"][-1]["L_T"]) < float(runs["a"][0]["L_T"])
+    assert abs(float(runs["a"][0]["L_T"]) / float(runs["fp32"][0]["L_T"]) - 1) < 0.05
+    _, ck = load_htp(str(tmp_path / "a" / "htp.pt"))
+    assert all(v.dtype == torch.float32 for v in ck["model"].values() if v.is_floating_point())
+    with pytest.raises(DataError, match="precision 'fp16'"):
+        train_htp.main(_args(tmp_path, data, precision="fp16"))
+
+
 def test_early_stopping_with_patience_stops_and_stays_stopped(data, tmp_path, monkeypatch):
     """patience p: training stops p epochs after the best validation epoch, keeps that epoch's
     weights, and a resumed run stays stopped. The validation metric is scripted: best at epoch 2."""
