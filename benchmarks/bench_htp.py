@@ -84,8 +84,8 @@ def main():
     locoval = load_locoval(a.locoval)
     print(f"HTP training step (train_htp.py: inputs, rotation, masks, forward, L_T (+ alpha L_E), backward, "
           f"clip, Adam), {torch.get_num_threads()} threads; old = PyTorch's encoder layers, every token through "
-          f"the last one (the code before issue 34); new = the first token only there, attention written out "
-          f"(common/htp.py first_token), same weights and outputs; old is always fp32 at the row's first batch:\n")
+          f"the last one (the code before issue 34); new = the first token only there (common/htp.py first_token; "
+          f"in bf16 its layers written out), same weights and outputs; old is always fp32 at the row's first batch:\n")
     print("| data, setting | old samples/s | new samples/s | new / old |")
     print("| --- | --- | --- | --- |")
     runs = [(f"demo ({len(demo['obs'])} windows, 9 + 12, poses), batch 64, K = {k}, {name}", demo, 9, k, lv, 64, 64, "fp32")

@@ -101,8 +101,7 @@ def attention(attn, q, x, mask):
     """attn(q, x, x, key_padding_mask=mask, need_weights=False)[0] of an nn.MultiheadAttention,
     written out: per head softmax(q_h k_h^T / sqrt(d_h) + mask) v_h, with q_h, k_h, v_h the head's
     slices of attn's input projection of q, x, x, then attn's output projection.
-    q (N, Lq, d), x (N, L, d), mask (N, L) True = left out -> (N, Lq, d). On 9-token sequences
-    this is faster on a CPU than PyTorch's fused kernel (benchmarks/bench_htp.py)."""
+    q (N, Lq, d), x (N, L, d), mask (N, L) True = left out -> (N, Lq, d)."""
     N, Lq, d = q.shape
     L, h = x.shape[1], attn.num_heads
     W, b = attn.in_proj_weight, attn.in_proj_bias                                   # (3d, d), (3d,)
@@ -113,29 +112,34 @@ def attention(attn, q, x, mask):
     return attn.out_proj((p @ v).transpose(1, 2).reshape(N, Lq, d))
 
 
-def encoder_layer(layer, q, x, mask):
+def encoder_layer(layer, q, x, mask, written_out):
     """A post-norm nn.TransformerEncoderLayer (PyTorch's default) for the queries q (N, Lq, d)
-    attending to x (N, L, d); q = x is the layer itself:
+    attending to x (N, L, d), its attention PyTorch's or written out (`attention`):
         h = norm1(q + Attention(q; k, v = x)),  out = norm2(h + W2 relu(W1 h))"""
-    a = attention(layer.self_attn, q, x, mask)
+    a = (attention(layer.self_attn, q, x, mask) if written_out else
+         layer.self_attn(q, x, x, key_padding_mask=mask, need_weights=False)[0])
     h = layer.norm1(q + layer.dropout1(a))
     return layer.norm2(h + layer.dropout2(layer.linear2(layer.dropout(layer.activation(layer.linear1(h))))))
 
 
-def first_token(encoder, x, mask):
+def first_token(encoder, x, mask, written_out=None):
     """encoder(x, src_key_padding_mask=mask)[:, 0], computed with the last layer for the first
     token only: x (N, L, d), mask (N, L) True = left out -> (N, d).
 
     Only the first token's output is used ([CLS] in the CMT, the primary in the social
     transformer), and in the last layer no other token's output reaches it: there the other
     tokens give keys and values only, so their queries, attention output, feed-forward and norms
-    are skipped (~1.6x fewer multiply-adds for two layers of 9 tokens). Equal to first_token_plain
-    to float rounding, values and gradients (tests/test_htp.py)."""
+    are skipped (~1.6x fewer multiply-adds for two layers of 9 tokens).
+    written_out (default: under torch.autocast, i.e. train_htp.py --precision bf16): every layer
+    as `encoder_layer` with `attention`, ~1.5x faster in bfloat16 than PyTorch's fused CPU kernel
+    on these 9-token sequences; otherwise PyTorch's own layers and attention (the numerics every
+    fp32 table was made with). Both equal first_token_plain to float rounding, values and
+    gradients (tests/test_htp.py)."""
     assert encoder.norm is None and not encoder.layers[-1].norm_first, "first_token: post-norm layers only"
-    assert not mask[:, 0].any(), "first_token: the first token is never left out"
+    written_out = torch.is_autocast_enabled(x.device.type) if written_out is None else written_out
     for layer in encoder.layers[:-1]:
-        x = encoder_layer(layer, x, x, mask)
-    return encoder_layer(encoder.layers[-1], x[:, :1], x, mask)[:, 0]
+        x = encoder_layer(layer, x, x, mask, True) if written_out else layer(x, src_key_padding_mask=mask)
+    return encoder_layer(encoder.layers[-1], x[:, :1], x, mask, written_out)[:, 0]
 
 
 class HTPModel(nn.Module):

@@ -82,8 +82,9 @@ def test_model_shapes(data, heads):
 @pytest.mark.parametrize("layers", [1, 2, 3])
 @pytest.mark.parametrize("mode", ["train", "eval"])
 def test_first_token_equals_the_full_encoder(layers, mode):
-    """The fast encoder (the last layer for the first token only) gives the plain encoder's first
-    output, and the same gradients, to float rounding, with masked tokens in every sequence."""
+    """The fast encoder (the last layer for the first token only; PyTorch's attention or ours written
+    out) gives the plain encoder's first output, and the same gradients, to float rounding, with
+    masked tokens in every sequence."""
     from common.htp import _encoder, first_token, first_token_plain
     torch.manual_seed(0)
     enc = getattr(_encoder(32, 4, layers, 0.0), mode)()
@@ -91,14 +92,16 @@ def test_first_token_equals_the_full_encoder(layers, mode):
     mask = torch.rand(40, 9) < 0.3
     mask[:, 0] = False                                           # the first token is never masked
     outs, grads = [], []
-    for f in (first_token_plain, first_token):
+    fast = [lambda e, x, m, w=w: first_token(e, x, m, written_out=w) for w in (False, True)]
+    for f in (first_token_plain, *fast):
         y = f(enc, x, mask)                                      # (40, 32)
         outs.append(y.detach())
         grads.append(torch.autograd.grad((y * torch.linspace(-1, 1, 32)).sum(), [x, *enc.parameters()]))
     assert outs[0].shape == (40, 32)
-    assert torch.allclose(outs[0], outs[1], atol=1e-5)
-    for a, b in zip(*grads):
-        assert torch.allclose(a, b, atol=1e-5)
+    for out, grad in zip(outs[1:], grads[1:]):                   # PyTorch's attention, written out
+        assert torch.allclose(outs[0], out, atol=1e-5)
+        for a, b in zip(grads[0], grad):
+            assert torch.allclose(a, b, atol=1e-5)
 
 
 @pytest.mark.parametrize("level", ["p_modality", "p_keypoint", "p_frame", "p_location"])
