@@ -397,13 +397,14 @@ eth_ucy_bf16() {   # issue 34 item 1: the baseline trained faster (configs/htp_e
             score_eth_ucy "$zero/htp.pt" "$scene" "$zero/pred.npz" "$zero/metrics" ""
             score_eth_ucy "$out/htp.pt" "$scene" "$out/pred.npz" "$out/metrics" ""
             names+=("'$scene: fp32, batch 128'" "'$scene: bf16, batch 512'")
-            files+=("$zero/metrics.json" "$out/metrics.json"); runs+=("$scene:fp32, batch 128:$zero" "$scene:bf16, batch 512:$out")
+            files+=("$zero/metrics$TAG.json" "$out/metrics$TAG.json"); runs+=("$scene:fp32, batch 128:$zero" "$scene:bf16, batch 512:$out")
         done
     done
     local table="$(results_dir)/eth_ucy_bf16.md"
     (IFS=,; $PY evaluate.py table --kind motion --row-label "scene: training" --metrics "[${files[*]}]" --names "[${names[*]}]" \
-        --out "$table" --title "ETH/UCY test splits, K = 20, trained to early stopping, seeds $SEEDS: configs/htp_eth_ucy.yaml (fp32, batch 128, lr 5e-4) and configs/htp_eth_ucy_bf16.yaml (bf16, batch 512, lr 1e-3); mean score by checkpoints/locoval_traj_vel.pt")
-    # the runs' epochs and training time, from their CSVs (<out>.csv: one row per epoch, its seconds)
+        --out "$table" --title "ETH/UCY test splits, K = 20, trained to early stopping, seeds $SEEDS: configs/htp_eth_ucy.yaml (fp32, batch 128, lr 5e-4) and configs/htp_eth_ucy_bf16.yaml (bf16, batch 512, lr 1e-3); mean score by $LOCOVALS/locoval_traj_vel.pt")
+    # the runs' epochs and training time, from their CSVs (<out>.csv: one row per epoch, its seconds); the
+    # times are those of however the runs were run (the committed ones: two single-thread processes side by side)
     $PY - "$table" "${runs[@]}" <<'EOF'
 import csv, sys
 import numpy as np
@@ -412,7 +413,8 @@ got = {}
 for scene, name, d in runs:
     rows = list(csv.DictReader(open(f"{d}/htp.pt.csv")))
     got.setdefault((scene, name), []).append((len(rows), sum(float(r["seconds"]) for r in rows) / 60))
-lines = ["", "Epochs (to early stopping) and training time per run, from each run's CSV (mean ± std over seeds):", "",
+lines = ["", "Epochs (to early stopping) and training time per run, from each run's CSV (mean ± std over seeds; "
+         "times as the runs were run):", "",
          "| scene: training | epochs | training time [min] |", "| --- | --- | --- |"]
 for (scene, name), v in got.items():
     e, t = np.array(v).T
@@ -515,7 +517,7 @@ case "${1:-}" in
     eth_ucy_zero_shot) eth_ucy_zero_shot; readme ;;
     eth_ucy_emloco) eth_ucy_emloco; readme ;;
     eth_ucy) eth_ucy_zero_shot; eth_ucy_emloco; readme ;;
-    eth_ucy_bf16) eth_ucy_bf16; readme ;;
+    eth_ucy_bf16) eth_ucy_bf16 ;;
     eth_ucy_ensemble) eth_ucy_ensemble ;;
     eth_ucy_velocity) eth_ucy_velocity ;;
     cmu) cmu; readme ;;

@@ -87,8 +87,8 @@ class Config:
     batch: int = 64                  # windows per step
     lr: float = 1e-4                 # Adam learning rate (the seed's)
     grad_clip: float = 1.0           # gradient norm clip
-    precision: str = "fp32"          # fp32 | bf16: the training step's forward pass in bfloat16 (torch.autocast:
-                                     # the matrix products; weights, Adam, the losses and validation stay fp32)
+    precision: str = "fp32"          # fp32 | bf16: the training step's forward pass under torch.autocast in
+                                     # bfloat16 (weights, Adam, the losses and validation stay fp32)
     device: str = "auto"             # auto | cpu | cuda
     out: str = "out/htp.pt"          # checkpoint (+ .csv per epoch, .config.yaml, .resume.pt)
     resume: bool = False             # continue from <out>.resume.pt (a finished run is kept)

@@ -130,16 +130,17 @@ def first_token(encoder, x, mask, written_out=None):
     transformer), and in the last layer no other token's output reaches it: there the other
     tokens give keys and values only, so their queries, attention output, feed-forward and norms
     are skipped (~1.6x fewer multiply-adds for two layers of 9 tokens).
-    written_out (default: under torch.autocast, i.e. train_htp.py --precision bf16): every layer
-    as `encoder_layer` with `attention`, ~1.5x faster in bfloat16 than PyTorch's fused CPU kernel
-    on these 9-token sequences; otherwise PyTorch's own layers and attention (the numerics every
-    fp32 table was made with). Both equal first_token_plain to float rounding, values and
+    written_out (default: on a CPU under torch.autocast, i.e. train_htp.py --precision bf16): every
+    layer as `encoder_layer` with `attention`; in bfloat16 on these 9-token sequences that trains
+    1.8x faster than PyTorch's fused CPU kernel (1.45x than its math backend; docs/experiments.md
+    B6). Otherwise PyTorch's own layers and attention (the numerics every fp32 table was made with). Both equal first_token_plain to float rounding, values and
     gradients (tests/test_htp.py)."""
     assert encoder.norm is None and not encoder.layers[-1].norm_first, "first_token: post-norm layers only"
-    written_out = torch.is_autocast_enabled(x.device.type) if written_out is None else written_out
+    if written_out is None:
+        written_out = x.device.type == "cpu" and torch.is_autocast_enabled("cpu")
     for layer in encoder.layers[:-1]:
-        x = encoder_layer(layer, x, x, mask, True) if written_out else layer(x, src_key_padding_mask=mask)
-    return encoder_layer(encoder.layers[-1], x[:, :1], x, mask, written_out)[:, 0]
+        x = encoder_layer(layer, x, x, mask, written_out=True) if written_out else layer(x, src_key_padding_mask=mask)
+    return encoder_layer(encoder.layers[-1], x[:, :1], x, mask, written_out=written_out)[:, 0]
 
 
 class HTPModel(nn.Module):

@@ -97,6 +97,8 @@ def test_first_token_equals_the_full_encoder(layers, mode):
         y = f(enc, x, mask)                                      # (40, 32)
         outs.append(y.detach())
         grads.append(torch.autograd.grad((y * torch.linspace(-1, 1, 32)).sum(), [x, *enc.parameters()]))
+    with torch.autocast("cpu", torch.bfloat16):                  # (train_htp.py --precision bf16)
+        assert torch.equal(first_token(enc, x, mask), first_token(enc, x, mask, written_out=True))
     assert outs[0].shape == (40, 32)
     for out, grad in zip(outs[1:], grads[1:]):                   # PyTorch's attention, written out
         assert torch.allclose(outs[0], out, atol=1e-5)
