@@ -133,8 +133,8 @@ def first_token(encoder, x, mask, written_out=None):
     written_out (default: on a CPU under torch.autocast, i.e. train_htp.py --precision bf16): every
     layer as `encoder_layer` with `attention`; in bfloat16 on these 9-token sequences that trains
     1.8x faster than PyTorch's fused CPU kernel (1.45x than its math backend; docs/experiments.md
-    B6). Otherwise PyTorch's own layers and attention (the numerics every fp32 table was made with). Both equal first_token_plain to float rounding, values and
-    gradients (tests/test_htp.py)."""
+    B6). Otherwise PyTorch's own layers and attention (the numerics every fp32 table was made with).
+    Both equal first_token_plain to float rounding, values and gradients (tests/test_htp.py)."""
     assert encoder.norm is None and not encoder.layers[-1].norm_first, "first_token: post-norm layers only"
     if written_out is None:
         written_out = x.device.type == "cpu" and torch.is_autocast_enabled("cpu")
