@@ -327,16 +327,21 @@ eth_ucy_zero_shot() {
     fi
 }
 
-eth_ucy_emloco() {   # EmLoco against the converged baseline: its alpha = 0 rows are eth_ucy_zero_shot's predictors
-    check_eth_ucy
-    local scene seed judge names=() chosen_by="" base=() seeds
-    seeds="[$(echo $SEEDS | sed 's/ /, /g')]"
-    for scene in $SCENES; do
+need_baseline() {   # need_baseline SCENE...: eth_ucy_zero_shot's predictors (alpha = 0) of SEEDS on each SCENE
+    local scene seed
+    for scene in "$@"; do
         for seed in $SEEDS; do
             [ -f "out/tables/eth_ucy/$scene/seed$seed/htp.pt" ] ||
                 { echo "run_tables: no out/tables/eth_ucy/$scene/seed$seed/htp.pt: run bash run_tables.sh eth_ucy_zero_shot first (alpha = 0)"; exit 1; }
         done
     done
+}
+
+eth_ucy_emloco() {   # EmLoco against the converged baseline: its alpha = 0 rows are eth_ucy_zero_shot's predictors
+    check_eth_ucy
+    local scene seed judge names=() chosen_by="" base=() seeds
+    seeds="[$(echo $SEEDS | sed 's/ /, /g')]"
+    need_baseline $SCENES
     for scene in $SCENES; do
         local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen alphas a
         # alpha chosen on the validation split: seed 0 of alpha 0.1 and 1 (out/tables/eth_ucy_alpha${TAG}_<scene>.md),
@@ -382,12 +387,7 @@ print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
 eth_ucy_bf16() {   # issue 34 item 1: the baseline trained faster (configs/htp_eth_ucy_bf16.yaml) beside it
     check_eth_ucy
     local scene seed names=() files=() runs=()
-    for scene in eth hotel univ zara1 zara2; do
-        for seed in $SEEDS; do
-            [ -f "out/tables/eth_ucy/$scene/seed$seed/htp.pt" ] ||
-                { echo "run_tables: no out/tables/eth_ucy/$scene/seed$seed/htp.pt: run bash run_tables.sh eth_ucy_zero_shot first"; exit 1; }
-        done
-    done
+    need_baseline eth hotel univ zara1 zara2
     for scene in eth hotel univ zara1 zara2; do
         for seed in $SEEDS; do
             local zero=out/tables/eth_ucy/$scene/seed$seed out=out/tables/eth_ucy_bf16/$scene/seed$seed
