@@ -239,7 +239,9 @@ def train(cfg):
             finished = saved.get("epochs") == len(rows) and saved.get("best_epoch") == best_epoch
         if rank == 0:
             print(f"train_htp: resuming {resume_path} at epoch {start}")
-    net = torch.nn.parallel.DistributedDataParallel(model) if world > 1 else model
+    # DDP: each rank trains its share of every batch (cfg.batch samples), the gradients averaged;
+    # find_unused_parameters: the pose input layer sits idle when the data have no poses
+    net = torch.nn.parallel.DistributedDataParallel(model, find_unused_parameters=True) if world > 1 else model
 
     n = len(w["train"]["obs"])
     header = ["epoch", "loss", "L_T", "L_E", "L_E_saturated", "val_ADE", "val_FDE", "val_minADE", "val_minFDE",
@@ -249,15 +251,18 @@ def train(cfg):
     for epoch in bar:
         t0 = time.time()
         net.train()
-        perm = torch.randperm(n, generator=gen)[rank::world]       # each rank its share
+        perm = torch.randperm(n, generator=gen)[:n - n % world]    # DDP: as many samples for every rank
         sums = np.zeros(4)                                        # loss, L_T, L_E, saturated share
-        batches = perm.split(cfg.batch)
-        for idx in batches:
+        batches = perm.split(cfg.batch * world)
+        for idx in batches:     # DDP: every rank draws the rotations and masks of the whole batch, then
             inp = {k: v.to(device) for k, v in make_inputs(w["train"], idx.numpy(), obs_frames, use_pose).items()}
-            if cfg.rotate:
+            if cfg.rotate:      # keeps its share (the generators stay in step, no two samples share draws)
                 inp = rotate_inputs(inp, torch.rand(len(idx), generator=gen).to(device) * 2 * np.pi)
+            masks = training_masks(inp, cfg, gen)
+            if world > 1:
+                inp, masks = ({k: v[rank::world] for k, v in d.items()} for d in (inp, masks))
             with torch.autocast(device.type, torch.bfloat16, enabled=cfg.precision == "bf16"):
-                pred = net(inp, training_masks(inp, cfg, gen)).float()  # (B, K, Tp, 2)
+                pred = net(inp, masks).float()                    # (B, K, Tp, 2)
             l_t = displacement_loss(pred, inp["gt"], cfg.loss)
             l_e, saturated = (emloco_loss(locoval, inp, pred, cfg.fps, cfg.emloco_min_speed) if cfg.alpha > 0
                               else (torch.zeros(()), float("nan")))

@@ -383,26 +383,25 @@ torch.save(model.state_dict(), os.environ["EMLOCO_DUMP"] + ".rank" + os.environ[
 def test_ddp_two_ranks_gloo(data, tmp_path, one_thread):
     """Two gloo ranks end with the same weights, and with those of one process on the same data.
 
-    train() gives rank r the share perm[r::2] of one permutation that every rank draws from the same
-    seeded generator, so step b of rank 0 has perm[2bB : 2(b+1)B : 2] and rank 1 the odd positions:
-    together the single process's step b at batch 2B. With no masking or rotation randomness
-    (p_* = 0, rotate false; the masks' draws only move the generator, which matters from the next
-    epoch's permutation on, hence one epoch), no dropout and an even number of windows (equal-size
-    halves, the last step too), every loss term (L_T: mean over samples of min over heads; L_E of a
-    traj_vel LocoVal: mean over samples and heads) is a mean over the batch, so DDP's average of the
-    two ranks' gradients is the whole batch's gradient; gradient clipping and Adam then see the same
-    gradient. Exact up to float rounding, except where the exact gradient is 0: the key part of each
-    attention in_proj_bias (softmax ignores a shift common to every key), where Adam's m / sqrt(v)
-    turns rounding noise into steps of up to lr: those are held to Adam's bound instead (with
-    betas (0.9, 0.999) a run moves a weight at most 1 lr in step 1 and 1.0014 lr in step 2, so two
-    runs differ by at most 4.003 lr; measured 2.7e-5 at lr 1e-3)."""
+    train() splits each batch of 2B windows of one permutation between the ranks (rank r the
+    positions r::2); every rank draws the rotations and masks of the whole batch from the same
+    seeded generator and keeps its share, so the generators stay in step and the two ranks'
+    step b is the single process's step b at batch 2B, epoch after epoch. With no dropout, no poses
+    (their input layer then gets no gradient: find_unused_parameters) and an even number of windows
+    (equal halves, the last step too), every loss term (L_T: mean over samples of min over heads;
+    L_E of a traj_vel LocoVal: mean over samples and heads) is a mean over the batch, so DDP's
+    average of the two ranks' gradients is the whole batch's gradient; gradient clipping and Adam
+    then see the same gradient. Exact up to float rounding, except where the exact gradient is 0:
+    the key part of each attention in_proj_bias (softmax ignores a shift common to every key), where
+    Adam's m / sqrt(v) turns rounding noise into steps of up to lr: those are held to Adam's bound
+    instead (with betas (0.9, 0.999) step t moves a weight at most 1, 1.0014, 1.0036, 1.0068 lr for
+    t = 1..4, so two runs of 4 steps differ by at most 8.024 lr)."""
     lv = _locoval(str(tmp_path / "lv.pt"), "traj_vel")
     lr, batch, d_model = 1e-3, 16, 16
     n = len(load_windows(data, "train", 9, 12, 2.5)["obs"])
     steps = -(-(n // 2) // batch)
     assert n % 2 == 0 and steps == 2                          # 36 windows: steps of 16 + 2 per rank
-    same = dict(epochs=1, heads=2, alpha=0.5, locoval=lv, lr=lr, rotate="false",
-                p_modality=0, p_keypoint=0, p_frame=0, p_location=0)
+    same = dict(epochs=2, heads=2, alpha=0.5, locoval=lv, lr=lr, use_pose="false")   # masks and rotation on
     wrapper = tmp_path / "rank.py"
     wrapper.write_text(_RANK_DUMP.format(repo=REPO))
     ddp = tmp_path / "ddp"
@@ -438,9 +437,10 @@ def test_ddp_two_ranks_gloo(data, tmp_path, one_thread):
 
     whole, whole_ck = single(tmp_path / "one", 2 * batch)     # one process, the two halves together
     off, on = gap(whole, rank0)
-    assert off <= 1e-5, off             # 1 % of one Adam step (lr); measured 3e-8
-    assert on <= 4.004 * lr, on
+    assert off <= 1e-5, off             # 1 % of one Adam step (lr)
+    assert on <= 8.024 * lr, on
     assert whole_ck["best_val"] == pytest.approx(saved["best_val"], rel=1e-5)
+    assert whole_ck["best_epoch"] == saved["best_epoch"] and saved["epochs"] == 2
     # the tolerance tells the maths apart: one process at the rank's batch takes other steps
     other, _ = single(tmp_path / "half", batch)
     assert gap(other, rank0)[0] > 100 * 1e-5
