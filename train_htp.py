@@ -31,7 +31,8 @@ pose modality (the trajectory is always kept), keypoint level drops a joint in e
 level drops every token of an observed frame (never the last one), location level drops single
 trajectory positions (primary and neighbours). `obs_frames: 2` is the momentary observation.
 Adam lr 1e-4 (seed), gradient clipping, random rotation about the last observed position.
-Several GPUs: `torchrun --nproc_per_node N train_htp.py ...` (DDP; gloo on CPU, nccl on GPU).
+Several GPUs: `torchrun --nproc_per_node N train_htp.py ...` (DDP; gloo on CPU, nccl on GPU): each
+step trains N x `batch` windows, `batch` per rank (the learning rate is not scaled).
 """
 import csv
 import dataclasses
@@ -84,7 +85,7 @@ class Config:
     epochs: int = 60                 # passes over the training windows (at most, with patience)
     patience: int = 0                # early stopping: stop when the validation metric has not improved
                                      # for this many epochs (0 = train all epochs)
-    batch: int = 64                  # windows per step
+    batch: int = 64                  # windows per step (DDP: per rank and step)
     lr: float = 1e-4                 # Adam learning rate (the seed's)
     grad_clip: float = 1.0           # gradient norm clip
     precision: str = "fp32"          # fp32 | bf16: the training step's forward pass under torch.autocast in
@@ -113,14 +114,14 @@ def training_masks(inp, cfg, gen):
     m = validity_masks(inp)
     B, To = inp["obs"].shape[:2]
     M = inp["nb"].shape[1]
-    r = lambda *shape: torch.rand(*shape, generator=gen)
+    r = lambda *shape: torch.rand(*shape, generator=gen).to(inp["obs"].device)   # drawn on the CPU
     frame = r(B, To) < cfg.p_frame
     frame[:, -1] = False                                          # the current frame stays
     traj = m["traj"] | frame | (r(B, To) < cfg.p_location)
     traj[:, -1] = m["traj"][:, -1]                              # ... and its position
     pose = m["pose"] | frame[..., None] | (r(B, 1, 24) < cfg.p_keypoint) | (r(B, 1, 1) < cfg.p_modality)
     nb = m["nb"] | frame[:, None] | (r(B, M, To) < cfg.p_location)
-    return {k: v.to(inp["obs"].device) for k, v in (("traj", traj), ("pose", pose), ("nb", nb))}
+    return {"traj": traj, "pose": pose, "nb": nb}
 
 
 def head_distance(pred, gt):
@@ -152,11 +153,11 @@ def emloco_loss(locoval, inp, pred, fps, min_speed=0.0):
 
 
 # ---------------------------------------------------------------- distributed
-def distributed():
-    """(rank, world size); starts the process group under torchrun."""
+def distributed(device=None):
+    """(rank, world size); under torchrun starts the process group for `device` (nccl on a GPU, else gloo)."""
     world = int(os.environ.get("WORLD_SIZE", "1"))
     if world > 1 and not torch.distributed.is_initialized():
-        torch.distributed.init_process_group("nccl" if torch.cuda.is_available() else "gloo")
+        torch.distributed.init_process_group("nccl" if device.type == "cuda" else "gloo")
     return int(os.environ.get("RANK", "0")), world
 
 
@@ -176,10 +177,11 @@ def split_metrics(model, w, cfg, locoval=None):
     pred = predict(model, w, obs_frames)                          # (W, K, Tp, 2)
     out = trajectory_metrics(pred, w["pred"])
     if locoval is not None:
-        t = lambda a: torch.as_tensor(a, dtype=torch.float32)
+        device = next(locoval.parameters()).device
+        t = lambda a: torch.as_tensor(a, dtype=torch.float32, device=device)
         pose = t(w["obs_pose"][:, -obs_frames:]) if "obs_pose" in w else None
         with torch.no_grad():
-            scores = score_predictions(locoval, t(w["obs"][:, -obs_frames:]), t(pred), cfg.fps, pose).numpy()
+            scores = score_predictions(locoval, t(w["obs"][:, -obs_frames:]), t(pred), cfg.fps, pose).cpu().numpy()
         out["score"] = float(scores.mean())
         return out, pred, scores
     return out, pred, None
@@ -193,9 +195,13 @@ def selection_metric(cfg):
 
 
 def train(cfg):
-    rank, world = distributed()
-    seed_everything(cfg.seed)
     device = pick_device(cfg.device)
+    rank, world = distributed(device)
+    seed_everything(cfg.seed)
+    if device.type == "cuda":
+        torch.cuda.set_device(device)
+    if cfg.epochs < 1:
+        raise DataError(f"epochs {cfg.epochs}: needs at least 1")
     if cfg.heads > 1 and cfg.loss not in ("min", "mean"):
         raise DataError(f"loss '{cfg.loss}': expected min or mean")
     if cfg.precision not in ("fp32", "bf16"):
@@ -226,10 +232,16 @@ def train(cfg):
         ck = load_torch(resume_path)
         if ck.get("kind") != "htp_resume":
             raise DataError(f"{resume_path}: not a train_htp.py resume checkpoint")
-        if cfg.alpha > 0 and ck.get("locoval_sha") != locoval_sha:   # alpha = 0 never reads the LocoVal
+        if ck.get("world", 1) != world:
+            raise DataError(f"{resume_path}: trained on {ck.get('world', 1)} DDP ranks, not {world} (a step's "
+                            f"batch is ranks x batch); resume with as many, or delete it to retrain")
+        if cfg.alpha > 0 and ck.get("locoval_sha") != locoval_sha:   # alpha = 0 trains without it
             raise DataError(f"{resume_path}: trained against another LocoVal (sha256 {ck.get('locoval_sha')}), "
                             f"not {cfg.locoval} (sha256 {locoval_sha}); delete it to retrain")
-        model.load_state_dict(ck["model"]); opt.load_state_dict(ck["opt"])
+        try:
+            model.load_state_dict(ck["model"]); opt.load_state_dict(ck["opt"])
+        except (RuntimeError, ValueError, KeyError) as e:
+            raise DataError(f"{resume_path}: does not fit this run's model ({e}); delete it to retrain") from None
         gen.set_state(ck["gen"]); torch.set_rng_state(ck["torch_rng"])
         start, best, best_state, rows = ck["epoch"], ck["best"], ck["best_state"], ck["rows"]
         best_epoch = ck.get("best_epoch", start)          # (older files: patience counts from the resume)
@@ -239,9 +251,11 @@ def train(cfg):
             finished = saved.get("epochs") == len(rows) and saved.get("best_epoch") == best_epoch
         if rank == 0:
             print(f"train_htp: resuming {resume_path} at epoch {start}")
-    # DDP: each rank trains its share of every batch (cfg.batch samples), the gradients averaged;
+    # DDP: each rank trains its share of every batch (cfg.batch samples), the gradients averaged (so
+    # a weighted L_E, pose LocoVal or emloco_min_speed, is the mean of the ranks' weighted means);
     # find_unused_parameters: the pose input layer sits idle when the data have no poses
-    net = torch.nn.parallel.DistributedDataParallel(model, find_unused_parameters=True) if world > 1 else model
+    net = (torch.nn.parallel.DistributedDataParallel(model, device_ids=[device.index] if device.type == "cuda" else None,
+                                                      find_unused_parameters=not use_pose) if world > 1 else model)
 
     n = len(w["train"]["obs"])
     header = ["epoch", "loss", "L_T", "L_E", "L_E_saturated", "val_ADE", "val_FDE", "val_minADE", "val_minFDE",
@@ -271,6 +285,10 @@ def train(cfg):
             torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
             opt.step()
             sums += [loss.item(), l_t.item(), l_e.item(), saturated]
+        if world > 1:                                             # the logged losses: every rank's share
+            t = torch.as_tensor(sums, device=device)
+            torch.distributed.all_reduce(t)
+            sums = t.cpu().numpy() / world
         model.eval()
         val = split_metrics(model, w["val"], model_cfg, locoval)[0]
         key = val[selection_metric(cfg)]
@@ -287,7 +305,7 @@ def train(cfg):
             atomic_torch_save({"kind": "htp_resume", "model": model.state_dict(), "opt": opt.state_dict(),
                                "gen": gen.get_state(), "torch_rng": torch.get_rng_state(), "epoch": epoch + 1,
                                "best": best, "best_state": best_state, "rows": rows, "best_epoch": best_epoch,
-                               "locoval_sha": locoval_sha}, resume_path)
+                               "locoval_sha": locoval_sha, "world": world}, resume_path)
             buf = io.StringIO(); csv.writer(buf).writerows([header, *rows])
             atomic_write_text(cfg.out + ".csv", buf.getvalue())
         if stopped:
@@ -297,6 +315,8 @@ def train(cfg):
                            "best_val": best, "best_epoch": best_epoch, "epochs": len(rows), "locoval": cfg.locoval,
                            "locoval_sha": locoval_sha}, cfg.out)
         save_config(cfg, cfg.out)
+    if world > 1:
+        torch.distributed.barrier()                               # the checkpoint is written for every rank
     model.load_state_dict(best_state)
     return model.eval(), model_cfg, locoval
 
@@ -321,6 +341,8 @@ def sweep(cfg):
             runs.append({"alpha": float(alpha), "seed": int(seed), "checkpoint": out,
                          "val": float(load_torch(out)["best_val"]), **test_metrics(model, model_cfg, locoval)})
     table = sweep_table(cfg, runs)
+    if distributed()[0] != 0:
+        return runs
     os.makedirs(cfg.sweep_dir, exist_ok=True)
     atomic_write_text(os.path.join(cfg.sweep_dir, "table.json"), json.dumps({"config": dataclasses.asdict(cfg), "runs": runs}, indent=1))
     atomic_write_text(os.path.join(cfg.sweep_dir, "table.md"), table)

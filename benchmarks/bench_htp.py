@@ -36,7 +36,7 @@ def training_rate(w, obs_len, heads, locoval, steps, batch, plain=False, precisi
 
 def _rate(w, obs_len, heads, locoval, steps, batch, precision):
     torch.manual_seed(0)
-    model = HTPModel(obs_len, 12, heads=heads, dropout=0.0, use_pose="obs_pose" in w)
+    model = HTPModel(obs_len, 12, heads=heads, use_pose="obs_pose" in w)
     opt = torch.optim.Adam(model.parameters(), lr=1e-4)
     cfg, gen = train_htp.Config(), torch.Generator().manual_seed(0)
     order = np.random.default_rng(0).permutation(len(w["obs"]))

@@ -82,7 +82,7 @@ def validity_masks(inp):
     """Token masks (True = left out) from what is absent: traj (B, To), pose (B, To, 24),
     nb (B, M, To)."""
     B, To = inp["obs"].shape[:2]
-    return {"traj": torch.zeros(B, To, dtype=torch.bool),
+    return {"traj": torch.zeros(B, To, dtype=torch.bool, device=inp["obs"].device),
             "pose": ~inp["pose_valid"][..., None].expand(B, To, JOINTS),
             "nb": ~inp["nb_valid"]}
 
@@ -145,7 +145,7 @@ def first_token(encoder, x, mask, written_out=None):
 
 class HTPModel(nn.Module):
     def __init__(self, obs_frames, pred_len, heads=1, d_model=64, layers=2, social_layers=2,
-                 attn_heads=4, dropout=0.1, use_pose=True):
+                 attn_heads=4, dropout=0.0, use_pose=True):
         super().__init__()
         self.obs_frames, self.pred_len, self.heads, self.use_pose = obs_frames, pred_len, heads, use_pose
         self.traj_in, self.pose_in = nn.Linear(2, d_model), nn.Linear(4 * JOINTS, d_model)

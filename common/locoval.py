@@ -36,7 +36,7 @@ def heading(tau_f, v_root0=None, j0=None):
     disp = tau_f[:, 1:] - tau_f[:, :1]                               # (B, 12, 2)
     far = disp.norm(dim=-1) > 0.05
     first = torch.argmax(far.to(torch.int64), dim=1)
-    cand = disp[torch.arange(len(disp)), first]
+    cand = disp[torch.arange(len(disp), device=disp.device), first]
     dirs = torch.where(far.any(1, keepdim=True), cand, dirs)
     if v_root0 is not None:
         dirs = torch.where(v_root0.norm(dim=-1, keepdim=True) > 0.1, v_root0, dirs)
@@ -90,9 +90,9 @@ def inputs_from_predictions(obs, pred, fps, obs_pose=None):
         lo = int(math.floor(T - back)); a = (T - back) - lo
         earlier = full[:, :, lo] * (1 - a) + full[:, :, min(lo + 1, T)] * a
         step = ((full[:, :, -1] - earlier) / back)[:, :, None]        # per frame (B, K, 1, 2)
-        full = torch.cat([full, full[:, :, -1:] + step * torch.arange(1, extra + 1, dtype=pred.dtype)[:, None]], 2)
+        full = torch.cat([full, full[:, :, -1:] + step * torch.arange(1, extra + 1, dtype=pred.dtype, device=pred.device)[:, None]], 2)
     if abs(fps - 2.5) > 1e-9 or full.shape[2] != POINTS:
-        pos = torch.arange(1, POINTS, dtype=pred.dtype) * 0.4 * fps   # sample indices in `full`
+        pos = torch.arange(1, POINTS, dtype=pred.dtype, device=pred.device) * 0.4 * fps   # indices in `full`
         lo = pos.floor().long().clamp(max=full.shape[2] - 2)
         a = (pos - lo)[:, None]
         full = torch.cat([full[:, :, :1], full[:, :, lo] * (1 - a) + full[:, :, lo + 1] * a], 2)

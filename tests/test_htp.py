@@ -241,10 +241,18 @@ def test_tiny_run_lowers_loss_and_resumes(data, tmp_path):
     torch.save({**ck3, "epochs": 3}, part / "htp.pt")
     train_htp.main(_args(part, data, epochs=6, alpha=0.5, locoval=lv, heads=2, lr=3e-3, resume="true"))
     assert load_htp(str(part / "htp.pt"))[1]["epochs"] == 6
-    # resuming an EmLoco run against another LocoVal stops with a message (alpha = 0 never reads it)
+    # resuming an EmLoco run against another LocoVal stops with a message (alpha = 0 trains without it)
     other = _locoval(str(tmp_path / "other.pt"), "traj_vel")
     with pytest.raises(DataError, match="trained against another LocoVal"):
         train_htp.main(_args(part, data, epochs=6, alpha=0.5, locoval=other, heads=2, resume="true"))
+    # ... on another number of DDP ranks, or with another model: a message naming the file
+    resume = torch.load(part / "htp.pt.resume.pt", weights_only=False)
+    torch.save({**resume, "world": 2}, part / "htp.pt.resume.pt")
+    with pytest.raises(DataError, match="htp.pt.resume.pt: trained on 2 DDP ranks, not 1"):
+        train_htp.main(_args(part, data, epochs=7, alpha=0.5, locoval=lv, heads=2, resume="true"))
+    torch.save(resume, part / "htp.pt.resume.pt")
+    with pytest.raises(DataError, match="htp.pt.resume.pt: does not fit this run's model"):
+        train_htp.main(_args(part, data, epochs=7, alpha=0.5, locoval=lv, heads=3, resume="true"))
 
 
 def test_bf16_training_lowers_loss_repeats_and_keeps_fp32_weights(data, tmp_path, one_thread):
@@ -363,12 +371,28 @@ def test_bad_settings_stop_clearly(data, tmp_path):
         train_htp.main(_args(tmp_path, data, alpha=1.0))
     with pytest.raises(DataError, match="obs_frames"):
         train_htp.main(_args(tmp_path, data, obs_frames=1))
+    with pytest.raises(DataError, match="epochs 0"):
+        train_htp.main(_args(tmp_path, data, epochs=0))
     lv = _locoval(str(tmp_path / "lv.pt"))
     path = _tracks(str(tmp_path / "nopose.npz"))
     d = dict(np.load(path)); del d["pose"]; del d["pose_valid"]
     atomic_save_npz(path, **d)
     with pytest.raises(DataError, match="no poses"):
         train_htp.main(_args(tmp_path, path, locoval=lv))
+
+
+@pytest.mark.skipif(not torch.cuda.is_available(), reason="no CUDA device: the GPU path is not checked here")
+def test_cuda_run_trains_scores_and_matches_the_cpu_one(data, tmp_path):
+    """A tiny EmLoco run on a GPU (inputs, masks, LocoVal scoring and validation on the device)."""
+    lv = _locoval(str(tmp_path / "lv.pt"))
+    runs = {}
+    for device in ("cpu", "cuda"):
+        (tmp_path / device).mkdir()
+        train_htp.main(_args(tmp_path / device, data, alpha=0.5, locoval=lv, heads=2, device=device))
+        runs[device] = list(csv.DictReader(open(tmp_path / device / "htp.pt.csv")))
+    for a, b in zip(*runs.values()):
+        for k in ("L_T", "L_E", "val_minADE", "val_score"):
+            assert float(a[k]) == pytest.approx(float(b[k]), rel=1e-3, abs=1e-4), k
 
 
 _RANK_DUMP = """import os, sys
