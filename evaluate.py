@@ -8,7 +8,8 @@ Subcommands (each with its own Config; `python evaluate.py SUB --help`):
   table       markdown table of metrics JSON files (per scene + mean; with the filter per lambda_)
   htp         predictions file of a train_htp.py checkpoint on a split of its data
   metrics     ADE/FDE over heads, minADE/minFDE, per-step error, chi-square of motion
-              primitives, and with a LocoVal: plausibility, ADE per score bin, the LocoVal filter
+              primitives, and with a LocoVal: plausibility (of the heads and the truth), how well it
+              orders a sample's heads (head_rank_correlation), ADE per score bin, the LocoVal filter
               (lambda_ sweep) of a predictions file: pred (N, K, T, 2), gt (N, T, 2),
               obs (N, To, 2), optional obs_pose (N, To, 24, 3), fps, optional ids (N,)
 

@@ -1,6 +1,7 @@
 """Metrics of a predictions file (evaluate.py metrics, train_htp.py): ADE/FDE over heads,
 minADE/minFDE, per-step error, chi-square of motion primitives, and with a LocoVal the
-plausibility, ADE per score bin and the LocoVal filter (the paper's rule, and optionally ours).
+plausibility (of the heads and of the truth), how well it orders a sample's heads, ADE per score
+bin and the LocoVal filter (the paper's rule, and optionally ours).
 
 Predictions file (npz): pred (N, K, T, 2), gt (N, T, 2), obs (N, To, 2), optional obs_pose
 (N, To, 24, 3), fps, optional ids (N,).
@@ -122,6 +123,16 @@ def filter_report(pred, gt, scores, lambda_, rule="paper"):
     return r
 
 
+def head_rank_correlation(scores, ade):
+    """How well the scores order each sample's heads, which is what the filter relies on: the mean
+    over samples of Spearman's rho between s_k and -ADE_k over the K heads (1: the more plausible,
+    the closer; 0: no relation). Ranks by argsort (ties: any order). scores, ade (N, K) -> float."""
+    rank = lambda a: a.argsort(1).argsort(1).astype(np.float64)                   # (N, K) 0 .. K-1
+    a, b = rank(scores), rank(-ade)
+    a, b = a - a.mean(1, keepdims=True), b - b.mean(1, keepdims=True)
+    return float(((a * b).sum(1) / np.sqrt((a * a).sum(1) * (b * b).sum(1))).mean())
+
+
 SCORE_BINS = np.linspace(0, 1, 11)     # ten plausibility bins of width 0.1
 
 
@@ -158,9 +169,13 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="
     if locoval:
         from common.locoval import load_locoval, score_predictions
         t = lambda a: None if a is None else torch.as_tensor(a, dtype=torch.float32)
+        lv = load_locoval(locoval)
         with torch.no_grad():
-            scores = score_predictions(load_locoval(locoval), t(obs), t(pred), fps, t(data.get("obs_pose"))).numpy()
+            scores = score_predictions(lv, t(obs), t(pred), fps, t(data.get("obs_pose"))).numpy()
+            truth = score_predictions(lv, t(obs), t(gt[:, None]), fps, t(data.get("obs_pose"))).numpy()
         out["plausibility_mean"] = float(scores.mean())
+        out["plausibility_truth"] = float(truth.mean())           # the ground-truth futures', as a head's
+        out["head_rank_correlation"] = head_rank_correlation(scores, ade)
         out["ade_by_plausibility"] = binned_ade(scores, ade)
         out["filter"] = [filter_report(pred, gt, scores, lam) for lam in lambdas]
         if filter_rule != "paper":                            # ours, reported beside the paper's

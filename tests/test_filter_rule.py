@@ -138,7 +138,8 @@ def test_default_metrics_output_is_the_papers(external, tmp_path):
     path, data, _, lv = external
     out = evaluate.main(["metrics", "--predictions", str(path), "--locoval", str(lv), "--out", str(tmp_path / "m.json")])
     assert set(out) == {"predictions", "samples", "heads", "ADE", "FDE", "minADE", "minFDE", "per_step_error",
-                        "chi_square", "mean_speed", "plausibility_mean", "ade_by_plausibility", "filter"}
+                        "chi_square", "mean_speed", "plausibility_mean", "plausibility_truth", "head_rank_correlation",
+                        "ade_by_plausibility", "filter"}
     assert [set(r) for r in out["filter"]] == [{"lambda", "ADE", "FDE", "minADE", "minFDE", "rejected_heads",
                                                 "rejected_share", "fallback_samples", "rejected_ADE", "rejected_FDE"}] * 3
     _, scores = metrics.prediction_metrics(data, str(lv), ())

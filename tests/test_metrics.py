@@ -76,6 +76,20 @@ def test_filter_fallback_and_counting():
     assert r["rejected_ADE"] == pytest.approx((2 + 1 + 3) * s2 / 3)
 
 
+def test_head_rank_correlation_equals_a_spearman_loop():
+    rng = np.random.default_rng(0)
+    scores, ade = rng.random((50, 20)), rng.random((50, 20))
+    ade[:10] = 1 - scores[:10]                                   # ten samples ordered exactly: rho 1
+    plain = []
+    for s, a in zip(scores, ade):                               # Spearman: Pearson of the ranks
+        rs = np.empty(20); rs[np.argsort(s)] = np.arange(20)
+        ra = np.empty(20); ra[np.argsort(-a)] = np.arange(20)
+        plain.append(np.corrcoef(rs, ra)[0, 1])
+    assert metrics.head_rank_correlation(scores, ade) == pytest.approx(np.mean(plain), abs=1e-12)
+    assert metrics.head_rank_correlation(scores[:10], ade[:10]) == pytest.approx(1.0)
+    assert metrics.head_rank_correlation(scores[:10], -ade[:10]) == pytest.approx(-1.0)
+
+
 def test_binned_ade_counts():
     b = metrics.binned_ade(np.array([[0.05, 0.95, 0.97]]), np.array([[1.0, 2.0, 4.0]]))
     assert b[0] == {"bin": "0.0-0.1", "count": 1, "ADE": 1.0}
