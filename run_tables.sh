@@ -18,9 +18,9 @@
 #                                 our velocity-aware one (eth_ucy_zero_shot_velocity.md); LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco against the converged baseline (eth_ucy_zero_shot's predictors
 #                                 are its alpha = 0) on the five splits, 20 heads, seeds SEEDS; alpha chosen per
-#                                 scene on its validation split (seed 0 of 0.1 and 1): one table of displacement,
+#                                 scene on its validation split (seed 0 of 0.03, 0.1, 0.3, 1): one table of displacement,
 #                                 head speed and motion-primitive chi-square (eth_ucy_emloco.md, and judged by our
-#                                 velocity-aware LocoVal: eth_ucy_emloco_velocity.md) (20 trainings of 4-20 min each);
+#                                 velocity-aware LocoVal: eth_ucy_emloco_velocity.md) (30 trainings of 4-20 min each);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
 #                                 out/tables/eth_ucy_emloco_x_<scene> (an experiment: tables in out/tables/);
 #                                 MIN_SPEED=v: L_E only on samples observed at >= v m/s (train_htp.py);
@@ -344,10 +344,10 @@ eth_ucy_emloco() {   # EmLoco against the converged baseline: its alpha = 0 rows
     need_baseline $SCENES
     for scene in $SCENES; do
         local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen alphas a
-        # alpha chosen on the validation split: seed 0 of alpha 0.1 and 1 (out/tables/eth_ucy_alpha${TAG}_<scene>.md),
+        # alpha chosen on the validation split: seed 0 of alpha 0.03, 0.1, 0.3 and 1 (out/tables/eth_ucy_alpha${TAG}_<scene>.md),
         # the one of lowest validation minADE; then SEEDS of it and of $EXTRA_ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0.1, 1]" --seeds "[0]" \
+            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0.03, 0.1, 0.3, 1]" --seeds "[0]" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "out/tables/eth_ucy_alpha${TAG}_$scene.md"
         chosen=$($PY -c 'import json, sys; runs = json.load(open(sys.argv[1]))["runs"]

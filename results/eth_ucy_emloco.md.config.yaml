@@ -1,16 +1,16 @@
 metrics:
 - out/tables/eth_ucy/eth/seed0/metrics.json
-- out/tables/eth_ucy_emloco_eth/alpha0.1_seed0.metrics.json
+- out/tables/eth_ucy_emloco_eth/alpha0.03_seed0.metrics.json
 - out/tables/eth_ucy/eth/seed1/metrics.json
-- out/tables/eth_ucy_emloco_eth/alpha0.1_seed1.metrics.json
+- out/tables/eth_ucy_emloco_eth/alpha0.03_seed1.metrics.json
 - out/tables/eth_ucy/eth/seed2/metrics.json
-- out/tables/eth_ucy_emloco_eth/alpha0.1_seed2.metrics.json
+- out/tables/eth_ucy_emloco_eth/alpha0.03_seed2.metrics.json
 - out/tables/eth_ucy/hotel/seed0/metrics.json
-- out/tables/eth_ucy_emloco_hotel/alpha0.1_seed0.metrics.json
+- out/tables/eth_ucy_emloco_hotel/alpha0.03_seed0.metrics.json
 - out/tables/eth_ucy/hotel/seed1/metrics.json
-- out/tables/eth_ucy_emloco_hotel/alpha0.1_seed1.metrics.json
+- out/tables/eth_ucy_emloco_hotel/alpha0.03_seed1.metrics.json
 - out/tables/eth_ucy/hotel/seed2/metrics.json
-- out/tables/eth_ucy_emloco_hotel/alpha0.1_seed2.metrics.json
+- out/tables/eth_ucy_emloco_hotel/alpha0.03_seed2.metrics.json
 - out/tables/eth_ucy/univ/seed0/metrics.json
 - out/tables/eth_ucy_emloco_univ/alpha0.1_seed0.metrics.json
 - out/tables/eth_ucy/univ/seed1/metrics.json
@@ -62,7 +62,7 @@ names:
 - 'zara2: alpha chosen on validation'
 title: ETH/UCY test splits, K = 20, trained to early stopping (configs/htp_eth_ucy.yaml),
   seeds 0 1 2; EmLoco against checkpoints/locoval_traj_vel.pt, alpha chosen on validation
-  (eth 0.1, hotel 0.1, univ 0.1, zara1 0.1, zara2 0.1); mean score by the LocoVal
+  (eth 0.03, hotel 0.03, univ 0.1, zara1 0.1, zara2 0.1); mean score by the LocoVal
   trained against
 row_label: 'scene: predictor'
 kind: motion
