@@ -157,7 +157,7 @@ def distributed(device=None):
     """(rank, world size); under torchrun starts the process group for `device` (nccl on a GPU, else gloo)."""
     world = int(os.environ.get("WORLD_SIZE", "1"))
     if world > 1 and not torch.distributed.is_initialized():
-        torch.distributed.init_process_group("nccl" if device.type == "cuda" else "gloo")
+        torch.distributed.init_process_group("nccl" if device is not None and device.type == "cuda" else "gloo")
     return int(os.environ.get("RANK", "0")), world
 
 
@@ -196,10 +196,10 @@ def selection_metric(cfg):
 
 def train(cfg):
     device = pick_device(cfg.device)
-    rank, world = distributed(device)
-    seed_everything(cfg.seed)
     if device.type == "cuda":
         torch.cuda.set_device(device)
+    rank, world = distributed(device)
+    seed_everything(cfg.seed)
     if cfg.epochs < 1:
         raise DataError(f"epochs {cfg.epochs}: needs at least 1")
     if cfg.heads > 1 and cfg.loss not in ("min", "mean"):
@@ -292,6 +292,10 @@ def train(cfg):
         model.eval()
         val = split_metrics(model, w["val"], model_cfg, locoval)[0]
         key = val[selection_metric(cfg)]
+        if world > 1:                                             # rank 0's, so that every rank stops together
+            t = torch.tensor([key], dtype=torch.float64, device=device)
+            torch.distributed.broadcast(t, 0)
+            key = float(t)
         if key < best:
             best, best_epoch = key, epoch + 1
             best_state = {k: v.detach().cpu().clone() for k, v in model.state_dict().items()}

@@ -123,14 +123,32 @@ def filter_report(pred, gt, scores, lambda_, rule="paper"):
     return r
 
 
+def average_ranks(a):
+    """Row-wise ranks 0 .. K-1 of a (N, K), ties given the mean of their places (as Spearman's rho needs)."""
+    N, K = a.shape
+    order = a.argsort(1, kind="stable")
+    s = np.take_along_axis(a, order, 1)                                           # each row sorted
+    group = np.cumsum(np.concatenate([np.ones((N, 1), bool), s[:, 1:] != s[:, :-1]], 1), 1) - 1
+    flat = (np.arange(N)[:, None] * K + group).ravel()                            # (row, tie group)
+    place = np.broadcast_to(np.arange(K, dtype=np.float64), (N, K)).ravel()
+    mean = np.bincount(flat, place, N * K) / np.maximum(np.bincount(flat, minlength=N * K), 1)
+    ranks = np.empty((N, K))
+    np.put_along_axis(ranks, order, mean[flat].reshape(N, K), 1)
+    return ranks
+
+
 def head_rank_correlation(scores, ade):
     """How well the scores order each sample's heads, which is what the filter relies on: the mean
     over samples of Spearman's rho between s_k and -ADE_k over the K heads (1: the more plausible,
-    the closer; 0: no relation). Ranks by argsort (ties: any order). scores, ade (N, K) -> float."""
-    rank = lambda a: a.argsort(1).argsort(1).astype(np.float64)                   # (N, K) 0 .. K-1
-    a, b = rank(scores), rank(-ade)
+    the closer; 0: no relation; samples whose heads all score the same left out; NaN for K < 2).
+    scores, ade (N, K) -> float."""
+    if scores.shape[1] < 2:
+        return float("nan")
+    a, b = average_ranks(scores), average_ranks(-ade)
     a, b = a - a.mean(1, keepdims=True), b - b.mean(1, keepdims=True)
-    return float(((a * b).sum(1) / np.sqrt((a * a).sum(1) * (b * b).sum(1))).mean())
+    norm = np.sqrt((a * a).sum(1) * (b * b).sum(1))
+    ok = norm > 0
+    return float(((a * b).sum(1)[ok] / norm[ok]).mean()) if ok.any() else float("nan")
 
 
 SCORE_BINS = np.linspace(0, 1, 11)     # ten plausibility bins of width 0.1

@@ -143,6 +143,8 @@ def test_default_metrics_output_is_the_papers(external, tmp_path):
     assert [set(r) for r in out["filter"]] == [{"lambda", "ADE", "FDE", "minADE", "minFDE", "rejected_heads",
                                                 "rejected_share", "fallback_samples", "rejected_ADE", "rejected_FDE"}] * 3
     _, scores = metrics.prediction_metrics(data, str(lv), ())
+    truth = metrics.prediction_metrics({**data, "pred": data["gt"][:, None]}, str(lv), ())[0]   # the truth as a head
+    assert truth["plausibility_truth"] == pytest.approx(truth["plausibility_mean"])
     for r, lam in zip(out["filter"], (0.75, 0.8, 0.85)):
         keep, ade, min_ade = paper_reference(data["pred"], data["gt"], scores, lam)
         assert r["lambda"] == lam and r["ADE"] == pytest.approx(ade) and r["minADE"] == pytest.approx(min_ade)

@@ -390,6 +390,7 @@ def test_cuda_run_trains_scores_and_matches_the_cpu_one(data, tmp_path):
         (tmp_path / device).mkdir()
         train_htp.main(_args(tmp_path / device, data, alpha=0.5, locoval=lv, heads=2, device=device))
         runs[device] = list(csv.DictReader(open(tmp_path / device / "htp.pt.csv")))
+    assert len(runs["cpu"]) == len(runs["cuda"])
     for a, b in zip(*runs.values()):
         for k in ("L_T", "L_E", "val_minADE", "val_score"):
             assert float(a[k]) == pytest.approx(float(b[k]), rel=1e-3, abs=1e-4), k
@@ -465,6 +466,11 @@ def test_ddp_two_ranks_gloo(data, tmp_path, one_thread):
     assert on <= 8.024 * lr, on
     assert whole_ck["best_val"] == pytest.approx(saved["best_val"], rel=1e-5)
     assert whole_ck["best_epoch"] == saved["best_epoch"] and saved["epochs"] == 2
+    logged = [list(csv.DictReader(open(f / "htp.pt.csv"))) for f in (ddp, tmp_path / "one")]
+    assert len(logged[0]) == len(logged[1]) == 2
+    for a, b in zip(*logged):                   # the CSV logs every rank's losses, not rank 0's half
+        for k in ("loss", "L_T", "L_E"):
+            assert float(a[k]) == pytest.approx(float(b[k]), rel=1e-4), k
     # the tolerance tells the maths apart: one process at the rank's batch takes other steps
     other, _ = single(tmp_path / "half", batch)
     assert gap(other, rank0)[0] > 100 * 1e-5

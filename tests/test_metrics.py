@@ -80,14 +80,21 @@ def test_head_rank_correlation_equals_a_spearman_loop():
     rng = np.random.default_rng(0)
     scores, ade = rng.random((50, 20)), rng.random((50, 20))
     ade[:10] = 1 - scores[:10]                                   # ten samples ordered exactly: rho 1
-    plain = []
-    for s, a in zip(scores, ade):                               # Spearman: Pearson of the ranks
-        rs = np.empty(20); rs[np.argsort(s)] = np.arange(20)
-        ra = np.empty(20); ra[np.argsort(-a)] = np.arange(20)
-        plain.append(np.corrcoef(rs, ra)[0, 1])
+    scores[20:30, :5] = 1.0                                      # ties (saturated scores)
+    scores[30] = 0.5                                             # one sample whose heads all score the same
+
+    def ranks(v):                                                # plain: the mean place of each tie group
+        r = np.empty(len(v))
+        for x in np.unique(v):
+            r[v == x] = np.mean(np.flatnonzero(np.sort(v) == x))
+        return r
+
+    plain = [np.corrcoef(ranks(s), ranks(-a))[0, 1] for k, (s, a) in enumerate(zip(scores, ade)) if k != 30]
+    assert np.array_equal(metrics.average_ranks(scores[20:21]), ranks(scores[20])[None])
     assert metrics.head_rank_correlation(scores, ade) == pytest.approx(np.mean(plain), abs=1e-12)
     assert metrics.head_rank_correlation(scores[:10], ade[:10]) == pytest.approx(1.0)
     assert metrics.head_rank_correlation(scores[:10], -ade[:10]) == pytest.approx(-1.0)
+    assert np.isnan(metrics.head_rank_correlation(scores[:, :1], ade[:, :1]))
 
 
 def test_binned_ade_counts():
