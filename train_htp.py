@@ -268,9 +268,11 @@ def train(cfg):
         perm = torch.randperm(n, generator=gen)[:n - n % world]    # DDP: as many samples for every rank
         sums = np.zeros(4)                                        # loss, L_T, L_E, saturated share
         batches = perm.split(cfg.batch * world)
-        for idx in batches:     # DDP: every rank draws the rotations and masks of the whole batch, then
+        # DDP: every rank draws the rotations and masks of the whole batch, then keeps its share
+        # (the generators stay in step, and no two samples share draws)
+        for idx in batches:
             inp = {k: v.to(device) for k, v in make_inputs(w["train"], idx.numpy(), obs_frames, use_pose).items()}
-            if cfg.rotate:      # keeps its share (the generators stay in step, no two samples share draws)
+            if cfg.rotate:
                 inp = rotate_inputs(inp, torch.rand(len(idx), generator=gen).to(device) * 2 * np.pi)
             masks = training_masks(inp, cfg, gen)
             if world > 1:

@@ -187,10 +187,10 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="
     if locoval:
         from common.locoval import load_locoval, score_predictions
         t = lambda a: None if a is None else torch.as_tensor(a, dtype=torch.float32)
-        lv = load_locoval(locoval)
+        lv, o, pose = load_locoval(locoval), t(obs), t(data.get("obs_pose"))
         with torch.no_grad():
-            scores = score_predictions(lv, t(obs), t(pred), fps, t(data.get("obs_pose"))).numpy()
-            truth = score_predictions(lv, t(obs), t(gt[:, None]), fps, t(data.get("obs_pose"))).numpy()
+            scores = score_predictions(lv, o, t(pred), fps, pose).numpy()
+            truth = score_predictions(lv, o, t(gt[:, None]), fps, pose).numpy()
         out["plausibility_mean"] = float(scores.mean())
         out["plausibility_truth"] = float(truth.mean())           # the ground-truth futures', as a head's
         out["head_rank_correlation"] = head_rank_correlation(scores, ade)
