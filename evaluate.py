@@ -8,7 +8,8 @@ Subcommands (each with its own Config; `python evaluate.py SUB --help`):
   table       markdown table of metrics JSON files (per scene + mean; with the filter per lambda_)
   htp         predictions file of a train_htp.py checkpoint on a split of its data
   metrics     ADE/FDE over heads, minADE/minFDE, per-step error, chi-square of motion
-              primitives, and with a LocoVal: plausibility (of the heads and the truth), how well it
+              primitives, and with a LocoVal (or, ours, the humanoid's measured plausibility of
+              every head, `rollouts`): plausibility (of the heads and the truth), how well it
               orders a sample's heads (head_rank_correlation), ADE per score bin, the LocoVal filter
               (lambda_ sweep) of a predictions file: pred (N, K, T, 2), gt (N, T, 2),
               obs (N, To, 2), optional obs_pose (N, To, 24, 3), fps, optional ids (N,)
@@ -110,6 +111,12 @@ class MetricsConfig:
     filter_rule: str = "paper"                 # paper (seed B.4: drop heads scoring < lambda_) | median
                                                # (ours, beside the paper's: drop heads scoring <
                                                # lambda_ x their sample's median head score)
+    rollouts: str = ""                         # ours: the humanoid itself as the judge instead of a
+                                               # LocoVal: an evaluate.py locomotion output of every
+                                               # head in order (evaluate.py cases --source predictions
+                                               # --n 0 of this file); what a LocoVal learns to predict
+    rollout_label: str = "plausibility"        # the rollouts' measured score used: plausibility (the
+                                               # seed's label) | velocity_plausibility (ours)
     true_fps: float = 0.0                      # the recording's real frame rate when the file's
                                                # fps is nominal (ETH/UCY `eth`: 25 / 6; README)
     figures: str = ""                          # folder for the PNG figures ('' = none)
@@ -125,10 +132,30 @@ def compute_metrics(cfg):
     if cfg.locoval and cfg.humanoid and (warning := labeller_mismatch(cfg.locoval, cfg.humanoid)):
         print(f"evaluate metrics: {warning}", file=sys.stderr)
     data = check_predictions(read_npz(cfg.predictions), cfg.predictions)
-    out, scores = prediction_metrics(data, cfg.locoval, cfg.lambdas, cfg.true_fps, cfg.filter_rule)
+    measured = measured_scores(cfg, data) if cfg.rollouts else None
+    out, scores = prediction_metrics(data, cfg.locoval, cfg.lambdas, cfg.true_fps, cfg.filter_rule, measured)
     if cfg.figures:
         prediction_figures(cfg, data, scores)
     return {"predictions": cfg.predictions, **out}
+
+
+def measured_scores(cfg, data):
+    """(N, K) measured plausibility of every head, read from cfg.rollouts (one rollout per head, sample-major)."""
+    if cfg.locoval:
+        raise DataError("metrics: give one judge, a LocoVal (--locoval) or rollouts (--rollouts), not both")
+    if cfg.true_fps:
+        raise DataError(f"metrics: {cfg.rollouts}: heads are rolled out at the predictions' fps, not true_fps "
+                        f"{cfg.true_fps:g}")
+    r = read_npz(cfg.rollouts)
+    if cfg.rollout_label not in ("plausibility", "velocity_plausibility") or cfg.rollout_label not in r:
+        raise DataError(f"{cfg.rollouts}: no rollout_label '{cfg.rollout_label}' (plausibility or velocity_plausibility "
+                        f"of evaluate.py locomotion); found {sorted(r)}")
+    N, K = data["pred"].shape[:2]
+    s = r[cfg.rollout_label]
+    if s.shape != (N * K,):
+        raise DataError(f"{cfg.rollouts}: {len(s)} rollouts, expected one per head of {cfg.predictions}, {N} x {K} = "
+                        f"{N * K}, in order (evaluate.py cases --source predictions --n 0, then evaluate.py locomotion)")
+    return s.reshape(N, K).astype(np.float64)
 
 
 def prediction_figures(cfg, data, scores):
@@ -313,8 +340,9 @@ class HTPConfig:
     checkpoint: str = "out/htp.pt"             # train_htp.py checkpoint
     data: str = ""                             # '' = the data the checkpoint was trained on
     split: str = "test"                        # the split predicted (train | val | test)
+    windows: int = 0                           # a random subset of this many of the split's windows (0 = all)
     out: str = "out/predictions.npz"           # the predictions file written
-    seed: int = 0                    # random seed
+    seed: int = 0                    # random seed (the subset)
 
 
 def htp_predictions(cfg):
@@ -323,6 +351,9 @@ def htp_predictions(cfg):
     model, ck = load_htp(cfg.checkpoint)
     c = ck["config"]
     w = load_windows(cfg.data or c["data"], cfg.split, c["obs_len"], c["pred_len"], c["fps"], c["format"])
+    if 0 < cfg.windows < len(w["obs"]):
+        keep = np.sort(np.random.default_rng(cfg.seed).choice(len(w["obs"]), cfg.windows, replace=False))
+        w = {k: v[keep] if np.ndim(v) else v for k, v in w.items()}
     seen = slice(-c["obs_frames"], None)                       # what the predictor saw
     out = {"pred": predict(model, w, c["obs_frames"]), "gt": w["pred"], "obs": w["obs"][:, seen],
            "fps": np.float64(c["fps"]),

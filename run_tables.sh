@@ -44,6 +44,9 @@
 #   eth_ucy_ensemble  zara1 / hotel EmLoco predictors trained against a mean of five LocoVals (~1 h)
 #   eth_ucy_velocity  zara1 EmLoco (seed 0) against the seed's and our velocity-aware traj_vel LocoVal: do the
 #                 heads still run fast and jitter? (validation split; ~20 min)
+#   eth_ucy_judge  the humanoid itself as the filter's judge: the heads of eth_ucy_zero_shot's seed-0 predictors
+#                 on 100 validation windows per split, rolled out; the filter and head ordering by their measured
+#                 plausibility (the seed's label and ours) beside the two LocoVals (~20 min of rollouts)
 # lambda_: the seed's 0.75 / 0.8 / 0.85 (and 0.5 / 0.4 on the demo, in the range its LocoVal's scores take).
 # Every HTP run resumes (--resume true): a finished run is picked up as it is, so rerunning a table
 # after a change retrains only what was deleted; an EmLoco run (alpha > 0) trained against another
@@ -476,6 +479,35 @@ eth_ucy_velocity() {   # experiment (docs/experiments.md V9): zara1, seed 0, EmL
     done
 }
 
+eth_ucy_judge() {   # experiment (docs/experiments.md E20): is a better LocoVal the way to a better filter?
+    check_eth_ucy
+    local d=out/tables/eth_ucy_judge scene judge names=() files=()
+    local SEEDS=0
+    need_baseline eth hotel univ zara1 zara2
+    mkdir -p $d
+    for scene in eth hotel univ zara1 zara2; do
+        local base=out/tables/eth_ucy/$scene/seed0/htp.pt p=$d/$scene.val.npz
+        [ -f $d/$scene.rollouts.npz ] || {
+            $PY evaluate.py htp --checkpoint $base --split val --windows 100 --out $p
+            $PY evaluate.py cases --source predictions --data $p --n 0 --out $d/$scene.cases.npz
+            $PY evaluate.py locomotion --cases $d/$scene.cases.npz --out $d/$scene.rollouts.npz --film -1; }
+        for judge in plausibility velocity_plausibility; do
+            $PY evaluate.py metrics --predictions $p --rollouts $d/$scene.rollouts.npz --rollout-label $judge \
+                --filter-rule median --out $d/$scene.$judge.json
+            names+=("'$scene: measured $judge'"); files+=("$d/$scene.$judge.json")
+        done
+        for judge in "${JUDGES[@]}"; do
+            $PY evaluate.py metrics --predictions $p --locoval checkpoints/locoval_traj_vel$judge.pt \
+                --filter-rule median --out $d/$scene.locoval$judge.json
+            names+=("'$scene: LocoVal traj_vel$judge'"); files+=("$d/$scene.locoval$judge.json")
+        done
+    done
+    $PY evaluate.py table --metrics "[$(IFS=,; echo "${files[*]}")]" --names "[$(IFS=,; echo "${names[*]}")]" \
+        --out out/tables/eth_ucy_judge.md --title "ETH/UCY validation splits, 100 windows each, the 20 heads of the seed-0 \
+baseline (configs/htp_eth_ucy.yaml) filtered by the humanoid's measured plausibility of every head (the seed's label and \
+ours, velocity-aware) and by the LocoVals that learn them"
+}
+
 cmu() {
     [ -d "$CMU_MOCAP" ] || { echo "run_tables: CMU clips not found at $CMU_MOCAP (set CMU_MOCAP=...)"; exit 1; }
     # one clip held out for test, one for validation; the others train (only 07_01, 08_09 and one
@@ -520,10 +552,11 @@ case "${1:-}" in
     eth_ucy_bf16) eth_ucy_bf16 ;;
     eth_ucy_ensemble) eth_ucy_ensemble ;;
     eth_ucy_velocity) eth_ucy_velocity ;;
+    eth_ucy_judge) eth_ucy_judge ;;
     cmu) cmu; readme ;;
     figures) figures ;;
     benchmarks) benchmarks; readme ;;
     all) humanoid; demo; demo_bound; figures; eth_ucy_zero_shot; eth_ucy_emloco; cmu; benchmarks; readme ;;
     readme) readme ;;
-    *) echo "usage: bash run_tables.sh {humanoid|humanoid_val|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_bf16|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble|eth_ucy_velocity}"; exit 2 ;;
+    *) echo "usage: bash run_tables.sh {humanoid|humanoid_val|demo|demo_bound|figures|eth_ucy_zero_shot|eth_ucy_emloco|eth_ucy|eth_ucy_bf16|cmu|benchmarks|all|readme|demo_small|demo_long|demo_grid|demo_ablations|demo_exploit|eth_ucy_ensemble|eth_ucy_velocity|eth_ucy_judge}"; exit 2 ;;
 esac

@@ -167,10 +167,12 @@ def binned_ade(scores, ade, edges=SCORE_BINS):
              "ADE": float(a[k == b].mean()) if (k == b).any() else float("nan")} for b in range(len(edges) - 1)]
 
 
-def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="paper"):
+def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="paper", measured=None):
     """(metrics, scores (N, K) or None) of a checked predictions dict; with a LocoVal checkpoint
     the metrics include the plausibility, ADE per score bin and the paper's filter at each lambda_
-    (`filter`), and with filter_rule another rule (FILTER_RULES) beside it (`filter_<rule>`).
+    (`filter`), and with filter_rule another rule (FILTER_RULES) beside it (`filter_<rule>`);
+    `measured` (N, K), the humanoid's measured plausibility of every head (evaluate.py metrics
+    --rollouts), is the judge instead of a LocoVal's scores.
     Displacement metrics do not depend on time; motion primitives and the LocoVal do: with
     `true_fps` they use the real time axis (the `eth` scene: 12 rows are 2.88 s, not 4.8 s; the
     LocoVal continues paths shorter than its 4.8 s at their last velocity)."""
@@ -184,6 +186,9 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="
     prim_gt, prim_pred = motion_primitives(full_gt, fps), motion_primitives(full_pred, fps)
     out["chi_square"] = {k: chi_square(prim_gt[k], prim_pred[k], b) for k, b in PRIMITIVE_BINS.items()}
     out["mean_speed"] = {"pred": float(prim_pred["speed"].mean()), "gt": float(prim_gt["speed"].mean())}
+    if not locoval and measured is None:
+        return out, None
+    scores = measured
     if locoval:
         from common.locoval import load_locoval, score_predictions
         t = lambda a: None if a is None else torch.as_tensor(a, dtype=torch.float32)
@@ -191,12 +196,11 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="
         with torch.no_grad():
             scores = score_predictions(lv, o, t(pred), fps, pose).numpy()
             truth = score_predictions(lv, o, t(gt[:, None]), fps, pose).numpy()
-        out["plausibility_mean"] = float(scores.mean())
-        out["plausibility_truth"] = float(truth.mean())           # the ground-truth futures', as a head's
-        out["head_rank_correlation"] = head_rank_correlation(scores, ade)
-        out["ade_by_plausibility"] = binned_ade(scores, ade)
-        out["filter"] = [filter_report(pred, gt, scores, lam) for lam in lambdas]
-        if filter_rule != "paper":                            # ours, reported beside the paper's
-            out[f"filter_{filter_rule}"] = [filter_report(pred, gt, scores, lam, filter_rule) for lam in lambdas]
-        return out, scores
-    return out, None
+        out["plausibility_truth"] = float(truth.mean())               # the ground-truth futures', as a head's
+    out["plausibility_mean"] = float(scores.mean())
+    out["head_rank_correlation"] = head_rank_correlation(scores, ade)
+    out["ade_by_plausibility"] = binned_ade(scores, ade)
+    out["filter"] = [filter_report(pred, gt, scores, lam) for lam in lambdas]
+    if filter_rule != "paper":                                        # ours, reported beside the paper's
+        out[f"filter_{filter_rule}"] = [filter_report(pred, gt, scores, lam, filter_rule) for lam in lambdas]
+    return out, scores

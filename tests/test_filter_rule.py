@@ -181,3 +181,36 @@ def test_median_rule_on_an_external_predictor(external, tmp_path):
     table = evaluate.main(["table", "--metrics", f"[{tmp_path / 'm.json'}]", "--out", str(tmp_path / "t.md")])
     rows = [r for r in table.splitlines() if r.startswith("| ")][2:]
     assert [r.split(" | ")[1] for r in rows] == ["no filter", "filter λ=0.8", "median filter (ours) λ=0.8"]
+
+
+def test_the_humanoids_measured_plausibility_as_the_judge(external, tmp_path):
+    """evaluate.py metrics --rollouts: every head's measured plausibility (an evaluate.py locomotion
+    output of `cases --source predictions --n 0`, one rollout per head, sample-major) judges the
+    heads instead of a LocoVal: the same filter and ordering metrics, from those scores."""
+    path, data, _, lv = external
+    N, K = data["pred"].shape[:2]
+    rng = np.random.default_rng(1)
+    measured = rng.uniform(0.3, 1.0, (N, K))
+    velocity = measured * rng.uniform(0.5, 1.0, (N, K))
+    roll = tmp_path / "rollouts.npz"
+    atomic_save_npz(roll, plausibility=measured.ravel(), velocity_plausibility=velocity.ravel(),
+                    fell=np.zeros(N * K, bool))
+    argv = ["metrics", "--predictions", str(path), "--rollouts", str(roll), "--filter-rule", "median", "--lambdas", "[0.8]"]
+    out = evaluate.main(argv + ["--out", str(tmp_path / "m.json")])
+    ade = metrics.displacement(data["pred"], data["gt"])[0]
+    assert out["plausibility_mean"] == pytest.approx(measured.mean()) and "plausibility_truth" not in out
+    assert out["head_rank_correlation"] == pytest.approx(metrics.head_rank_correlation(measured, ade))
+    assert out["filter"][0] == metrics.filter_report(data["pred"], data["gt"], measured, 0.8)
+    assert out["filter_median"][0] == metrics.filter_report(data["pred"], data["gt"], measured, 0.8, "median")
+    ours = evaluate.main(argv + ["--rollout-label", "velocity_plausibility", "--out", str(tmp_path / "v.json")])
+    assert ours["plausibility_mean"] == pytest.approx(velocity.mean())
+    with pytest.raises(DataError, match="one judge"):
+        evaluate.main(argv + ["--locoval", str(lv), "--out", str(tmp_path / "x.json")])
+    with pytest.raises(DataError, match="no rollout_label 'success'"):
+        evaluate.main(argv + ["--rollout-label", "success", "--out", str(tmp_path / "x.json")])
+    with pytest.raises(DataError, match="true_fps"):
+        evaluate.main(argv + ["--true-fps", "4.1666667", "--out", str(tmp_path / "x.json")])
+    atomic_save_npz(roll, plausibility=measured.ravel()[:-1], velocity_plausibility=velocity.ravel()[:-1])
+    with pytest.raises(DataError, match=f"{N * K - 1} rollouts, expected one per head"):
+        evaluate.main(argv + ["--out", str(tmp_path / "x.json")])
+    assert not (tmp_path / "x.json").exists()

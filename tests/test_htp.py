@@ -488,5 +488,11 @@ def test_evaluate_htp_writes_a_checked_predictions_file(data, tmp_path):
     assert np.allclose(p["obs"], w["obs"][:, -2:]) and p["obs_pose"].shape[1] == 2
     m = evaluate.main(["metrics", "--predictions", out, "--out", str(tmp_path / "m.json")])
     assert m["heads"] == 3
+    sub = str(tmp_path / "sub.npz")                                   # a random subset of the windows
+    evaluate.main(["htp", "--checkpoint", str(tmp_path / "htp.pt"), "--windows", "5", "--out", sub])
+    s = metrics.check_predictions(read_npz(sub), sub)
+    rows = np.flatnonzero(np.isin(p["ids"], s["ids"]))
+    assert len(rows) == 5 and np.array_equal(p["ids"][rows], s["ids"]) and np.array_equal(p["gt"][rows], s["gt"])
+    assert np.allclose(p["pred"][rows], s["pred"], atol=1e-5)
     with pytest.raises(DataError, match="not an HTP checkpoint"):
         evaluate.main(["htp", "--checkpoint", str(tmp_path / "htp.pt.resume.pt"), "--out", out])
