@@ -18,7 +18,7 @@
 #                                 our velocity-aware one (eth_ucy_zero_shot_velocity.md); LOCOVALS / TAG as below
 #   bash run_tables.sh eth_ucy_emloco      EmLoco against the converged baseline (eth_ucy_zero_shot's predictors
 #                                 are its alpha = 0) on the five splits, 20 heads, seeds SEEDS; alpha chosen per
-#                                 scene on its validation split (seed 0 of 0.03, 0.1, 0.3, 1): one table of displacement,
+#                                 scene on its validation split (seed 0 of ALPHA_GRID): one table of displacement,
 #                                 head speed and motion-primitive chi-square (eth_ucy_emloco.md, and judged by our
 #                                 velocity-aware LocoVal: eth_ucy_emloco_velocity.md) (30 trainings of 4-20 min each);
 #                                 LOCOVALS=DIR TAG=_x: the same against DIR/locoval_traj_vel.pt into
@@ -46,7 +46,8 @@
 #                 heads still run fast and jitter? (validation split; ~20 min)
 #   eth_ucy_judge  the humanoid itself as the filter's judge: the heads of eth_ucy_zero_shot's seed-0 predictors
 #                 on 100 validation windows per split, rolled out; the filter and head ordering by their measured
-#                 plausibility (the seed's label and ours) beside the two LocoVals (~20 min of rollouts)
+#                 plausibility (the seed's label and ours) beside the two LocoVals; and the heads of eth_ucy_emloco's
+#                 seed-0 predictors at the chosen alpha, judged the same four ways (~35 min of rollouts)
 # lambda_: the seed's 0.75 / 0.8 / 0.85 (and 0.5 / 0.4 on the demo, in the range its LocoVal's scores take).
 # Every HTP run resumes (--resume true): a finished run is picked up as it is, so rerunning a table
 # after a change retrains only what was deleted; an EmLoco run (alpha > 0) trained against another
@@ -75,6 +76,7 @@ DRAWS=${DRAWS:-0}                       # ... and the seeds that draw them
 EPOCHS=${EPOCHS:-180}                   # demo_long: the epochs of its K = 1 sweep
 LRS=${LRS:-1e-4 1e-3}                   # demo_grid: the learning rates of its sweeps
 RECIPE_HUMANOID=${RECIPE_HUMANOID:-out/humanoid/locomotion.pt}   # humanoid_val: the recipe's humanoid
+ALPHA_GRID="0.03, 0.1, 0.3, 1"          # eth_ucy_emloco: the alphas whose seed-0 runs choose the alpha per split
 SWEEP="[0, 0.1, $ALPHA]"                # demo / cmu: alpha = 0, 0.1 (the demo K = 1 validation's choice) and $ALPHA
 mkdir -p out/tables "$RESULTS"
 
@@ -340,6 +342,13 @@ need_baseline() {   # need_baseline SCENE...: eth_ucy_zero_shot's predictors (al
     done
 }
 
+chosen_alpha() {   # chosen_alpha DIR: the alpha of ALPHA_GRID whose seed-0 run in DIR has the lowest validation metric
+    $PY -c 'import sys; from common.io import load_torch
+grid = [float(a) for a in sys.argv[2].split(",")]
+val = {a: load_torch("%s/alpha%g_seed0.pt" % (sys.argv[1], a))["best_val"] for a in grid}
+print("%g" % min(grid, key=val.get))' "$1" "$ALPHA_GRID"
+}
+
 eth_ucy_emloco() {   # EmLoco against the converged baseline: its alpha = 0 rows are eth_ucy_zero_shot's predictors
     check_eth_ucy
     local scene seed judge names=() chosen_by="" base=() seeds
@@ -347,14 +356,13 @@ eth_ucy_emloco() {   # EmLoco against the converged baseline: its alpha = 0 rows
     need_baseline $SCENES
     for scene in $SCENES; do
         local dir="out/tables/eth_ucy_emloco${TAG}_$scene" chosen alphas a
-        # alpha chosen on the validation split: seed 0 of alpha 0.03, 0.1, 0.3 and 1 (out/tables/eth_ucy_alpha${TAG}_<scene>.md),
+        # alpha chosen on the validation split: seed 0 of ALPHA_GRID (out/tables/eth_ucy_alpha${TAG}_<scene>.md),
         # the one of lowest validation minADE; then SEEDS of it and of $EXTRA_ALPHA
         $PY train_htp.py --config configs/htp_eth_ucy.yaml --data "$ETH_UCY/$scene" \
-            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[0.03, 0.1, 0.3, 1]" --seeds "[0]" \
+            --locoval "$LOCOVALS/locoval_traj_vel.pt" --alphas "[$ALPHA_GRID]" --seeds "[0]" \
             --emloco-min-speed "$MIN_SPEED" --sweep-dir "$dir" --resume true
         cp "$dir/table.md" "out/tables/eth_ucy_alpha${TAG}_$scene.md"
-        chosen=$($PY -c 'import json, sys; runs = json.load(open(sys.argv[1]))["runs"]
-print("%g" % min(runs, key=lambda r: r["val"])["alpha"])' "$dir/table.json")
+        chosen=$(chosen_alpha "$dir")
         echo "run_tables: $scene: alpha = $chosen chosen on validation"
         chosen_by="$chosen_by${chosen_by:+, }$scene $chosen"
         alphas=$chosen
@@ -479,33 +487,53 @@ eth_ucy_velocity() {   # experiment (docs/experiments.md V9): zara1, seed 0, EmL
     done
 }
 
-eth_ucy_judge() {   # experiment (docs/experiments.md E20): is a better LocoVal the way to a better filter?
+eth_ucy_judge() {   # experiment (docs/experiments.md E20): is a better LocoVal the way to a better filter? and are
+                    # EmLoco's heads more plausible to the humanoid itself, or only to the LocoVal?
     check_eth_ucy
-    local d=out/tables/eth_ucy_judge scene judge names=() files=()
-    local SEEDS=0
-    need_baseline eth hotel univ zara1 zara2
+    local d=out/tables/eth_ucy_judge scene chosen chosen_by="" i names=() files=() motion_names=() motion_files=()
+    local judges=(plausibility velocity_plausibility locoval locoval_velocity)
+    local labels=("measured plausibility" "measured velocity_plausibility" "LocoVal traj_vel" "LocoVal traj_vel_velocity")
+    SEEDS=0 need_baseline eth hotel univ zara1 zara2
     mkdir -p $d
-    for scene in eth hotel univ zara1 zara2; do
-        local base=out/tables/eth_ucy/$scene/seed0/htp.pt p=$d/$scene.val.npz
-        [ -f $d/$scene.rollouts.npz ] || {
-            $PY evaluate.py htp --checkpoint $base --split val --windows 100 --out $p
-            $PY evaluate.py cases --source predictions --data $p --n 0 --out $d/$scene.cases.npz
-            $PY evaluate.py locomotion --cases $d/$scene.cases.npz --out $d/$scene.rollouts.npz --film -1; }
+    judge_heads() {   # judge_heads CHECKPOINT PREFIX: its heads on 100 validation windows, rolled out, judged four ways
+        local judge
+        if ! up_to_date $2.rollouts.npz "cases: $2.cases.npz" $1; then
+            $PY evaluate.py htp --checkpoint $1 --split val --windows 100 --out $2.val.npz
+            $PY evaluate.py cases --source predictions --data $2.val.npz --n 0 --out $2.cases.npz
+            $PY evaluate.py locomotion --cases $2.cases.npz --out $2.rollouts.npz --film -1
+        fi
         for judge in plausibility velocity_plausibility; do
-            $PY evaluate.py metrics --predictions $p --rollouts $d/$scene.rollouts.npz --rollout-label $judge \
-                --filter-rule median --out $d/$scene.$judge.json
-            names+=("'$scene: measured $judge'"); files+=("$d/$scene.$judge.json")
+            $PY evaluate.py metrics --predictions $2.val.npz --rollouts $2.rollouts.npz --rollout-label $judge \
+                --filter-rule median --out $2.$judge.json
         done
         for judge in "${JUDGES[@]}"; do
-            $PY evaluate.py metrics --predictions $p --locoval checkpoints/locoval_traj_vel$judge.pt \
-                --filter-rule median --out $d/$scene.locoval$judge.json
-            names+=("'$scene: LocoVal traj_vel$judge'"); files+=("$d/$scene.locoval$judge.json")
+            $PY evaluate.py metrics --predictions $2.val.npz --locoval checkpoints/locoval_traj_vel$judge.pt \
+                --filter-rule median --out $2.locoval$judge.json
+        done
+    }
+    for scene in eth hotel univ zara1 zara2; do
+        judge_heads out/tables/eth_ucy/$scene/seed0/htp.pt $d/$scene
+        for i in 0 1 2 3; do names+=("'$scene: ${labels[i]}'"); files+=("$d/$scene.${judges[i]}.json"); done
+        # the EmLoco predictor (seed 0) at the alpha eth_ucy_emloco chose on validation, judged the same ways
+        [ -f out/tables/eth_ucy_emloco_$scene/alpha0.03_seed0.pt ] || continue
+        chosen=$(chosen_alpha out/tables/eth_ucy_emloco_$scene)
+        chosen_by="$chosen_by${chosen_by:+, }$scene $chosen"
+        judge_heads out/tables/eth_ucy_emloco_$scene/alpha${chosen}_seed0.pt $d/${scene}_alpha$chosen
+        for i in 0 1 2 3; do
+            motion_names+=("'$scene: alpha = 0, ${labels[i]}'" "'$scene: alpha chosen on validation, ${labels[i]}'")
+            motion_files+=("$d/$scene.${judges[i]}.json" "$d/${scene}_alpha$chosen.${judges[i]}.json")
         done
     done
     $PY evaluate.py table --metrics "[$(IFS=,; echo "${files[*]}")]" --names "[$(IFS=,; echo "${names[*]}")]" \
         --out out/tables/eth_ucy_judge.md --title "ETH/UCY validation splits, 100 windows each, the 20 heads of the seed-0 \
 baseline (configs/htp_eth_ucy.yaml) filtered by the humanoid's measured plausibility of every head (the seed's label and \
 ours, velocity-aware) and by the LocoVals that learn them"
+    if [ ${#motion_files[@]} -gt 0 ]; then
+        $PY evaluate.py table --kind motion --row-label "scene: predictor, judge" \
+            --metrics "[$(IFS=,; echo "${motion_files[*]}")]" --names "[$(IFS=,; echo "${motion_names[*]}")]" \
+            --out out/tables/eth_ucy_judge_emloco.md --title "The same windows: the heads of the baseline and of the EmLoco \
+predictor (seed 0; alpha chosen on validation: $chosen_by); the score column is each row's judge's mean score"
+    fi
 }
 
 cmu() {

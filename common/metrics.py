@@ -188,6 +188,8 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="
     out["mean_speed"] = {"pred": float(prim_pred["speed"].mean()), "gt": float(prim_gt["speed"].mean())}
     if not locoval and measured is None:
         return out, None
+    if locoval and measured is not None:
+        raise ValueError("prediction_metrics: one judge, a LocoVal or measured scores, not both")
     scores = measured
     if locoval:
         from common.locoval import load_locoval, score_predictions

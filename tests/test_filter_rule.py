@@ -186,31 +186,47 @@ def test_median_rule_on_an_external_predictor(external, tmp_path):
 def test_the_humanoids_measured_plausibility_as_the_judge(external, tmp_path):
     """evaluate.py metrics --rollouts: every head's measured plausibility (an evaluate.py locomotion
     output of `cases --source predictions --n 0`, one rollout per head, sample-major) judges the
-    heads instead of a LocoVal: the same filter and ordering metrics, from those scores."""
+    heads instead of a LocoVal: each score lands on its own head, the same filter and ordering
+    metrics follow from it, and rollouts of other heads are refused."""
     path, data, _, lv = external
     N, K = data["pred"].shape[:2]
-    rng = np.random.default_rng(1)
-    measured = rng.uniform(0.3, 1.0, (N, K))
-    velocity = measured * rng.uniform(0.5, 1.0, (N, K))
+    cases = tmp_path / "cases.npz"
+    evaluate.main(["cases", "--source", "predictions", "--data", str(path), "--n", "0", "--out", str(cases)])
+    traj = np.load(cases)["trajectory"]                                        # (N K, 13, 2)
     roll = tmp_path / "rollouts.npz"
-    atomic_save_npz(roll, plausibility=measured.ravel(), velocity_plausibility=velocity.ravel(),
-                    fell=np.zeros(N * K, bool))
+
+    def fake_rollouts(score_of_path):         # stands in for evaluate.py locomotion (the humanoid is slow)
+        p = np.array([score_of_path(t) for t in traj])
+        atomic_save_npz(roll, plausibility=p, velocity_plausibility=p / 2, fell=np.zeros(len(p), bool))
+        (tmp_path / "rollouts.npz.config.yaml").write_text(f"cases: {cases}\nout: {roll}\n")
+    # a score that is a function of the path: 1 / (1 + distance of the last point from the start)
+    fake_rollouts(lambda t: 1 / (1 + np.linalg.norm(t[-1] - t[0])))
+    expected = 1 / (1 + np.linalg.norm(data["pred"][:, :, -1] - data["obs"][:, None, -1], axis=-1))   # (N, K)
     argv = ["metrics", "--predictions", str(path), "--rollouts", str(roll), "--filter-rule", "median", "--lambdas", "[0.8]"]
+    cfg = evaluate.MetricsConfig(predictions=str(path), rollouts=str(roll))
+    scores = evaluate.measured_scores(cfg, metrics.check_predictions(np.load(path), path))
+    assert np.allclose(scores, expected, atol=1e-6)                           # (the cases are float32 paths)
     out = evaluate.main(argv + ["--out", str(tmp_path / "m.json")])
     ade = metrics.displacement(data["pred"], data["gt"])[0]
-    assert out["plausibility_mean"] == pytest.approx(measured.mean()) and "plausibility_truth" not in out
-    assert out["head_rank_correlation"] == pytest.approx(metrics.head_rank_correlation(measured, ade))
-    assert out["filter"][0] == metrics.filter_report(data["pred"], data["gt"], measured, 0.8)
-    assert out["filter_median"][0] == metrics.filter_report(data["pred"], data["gt"], measured, 0.8, "median")
+    assert out["plausibility_mean"] == pytest.approx(scores.mean()) and "plausibility_truth" not in out
+    assert out["head_rank_correlation"] == pytest.approx(metrics.head_rank_correlation(scores, ade))
+    for key, rule in (("filter", "paper"), ("filter_median", "median")):
+        ref = metrics.filter_report(data["pred"], data["gt"], scores, 0.8, rule)
+        assert out[key][0].keys() == ref.keys() and all(out[key][0][k] == pytest.approx(v, nan_ok=True) for k, v in ref.items())
     ours = evaluate.main(argv + ["--rollout-label", "velocity_plausibility", "--out", str(tmp_path / "v.json")])
-    assert ours["plausibility_mean"] == pytest.approx(velocity.mean())
+    assert ours["plausibility_mean"] == pytest.approx(expected.mean() / 2)
     with pytest.raises(DataError, match="one judge"):
         evaluate.main(argv + ["--locoval", str(lv), "--out", str(tmp_path / "x.json")])
     with pytest.raises(DataError, match="no rollout_label 'success'"):
         evaluate.main(argv + ["--rollout-label", "success", "--out", str(tmp_path / "x.json")])
     with pytest.raises(DataError, match="true_fps"):
         evaluate.main(argv + ["--true-fps", "4.1666667", "--out", str(tmp_path / "x.json")])
-    atomic_save_npz(roll, plausibility=measured.ravel()[:-1], velocity_plausibility=velocity.ravel()[:-1])
-    with pytest.raises(DataError, match=f"{N * K - 1} rollouts, expected one per head"):
+    other = {**data, "pred": data["pred"][:, ::-1].copy()}                   # the same count, other heads
+    atomic_save_npz(tmp_path / "other.npz", **other)
+    with pytest.raises(DataError, match=f"are not the {N} x {K} heads of"):
+        evaluate.main(["metrics", "--predictions", str(tmp_path / "other.npz"), "--rollouts", str(roll),
+                       "--out", str(tmp_path / "x.json")])
+    (tmp_path / "rollouts.npz.config.yaml").unlink()
+    with pytest.raises(DataError, match="names no case file"):
         evaluate.main(argv + ["--out", str(tmp_path / "x.json")])
     assert not (tmp_path / "x.json").exists()
