@@ -29,7 +29,7 @@ from common.cases import CasesConfig, build_cases, check_cases
 from common.config import load_config, read_yaml, save_config
 from common.humanoid import CONTROL_HZ, START_PHASE, InitialStates
 from common.io import DataError, atomic_save_npz, atomic_write_text, read_npz, seed_everything
-from common.locoval import inputs_from_predictions, labeller_mismatch
+from common.locoval import labeller_mismatch
 from common.metrics import (FILTER_RULES, PRIMITIVE_BINS, binned_ade, check_predictions, displacement,
                             locoval_filter, prediction_metrics)
 from common.policy import load_policy
@@ -141,9 +141,7 @@ def compute_metrics(cfg):
 
 def measured_scores(cfg, data):
     """(N, K) measured plausibility of every head, read from cfg.rollouts: an evaluate.py locomotion
-    output whose case file (named in its .config.yaml) holds this file's heads in order, sample-major."""
-    if cfg.locoval:
-        raise DataError("metrics: give one judge, a LocoVal (--locoval) or rollouts (--rollouts), not both")
+    output whose case file (named in its .config.yaml) is this file's `cases --source predictions --n 0`."""
     if cfg.true_fps:
         raise DataError(f"metrics: {cfg.rollouts}: heads are rolled out at the predictions' fps, not true_fps "
                         f"{cfg.true_fps:g}")
@@ -155,13 +153,12 @@ def measured_scores(cfg, data):
     if not cases_path or not os.path.exists(cases_path):
         raise DataError(f"{cfg.rollouts}: its .config.yaml names no case file that exists ({cases_path}): cannot tell "
                         f"which heads were rolled out")
-    cases = check_cases(read_npz(cases_path), cases_path)
+    rolled = check_cases(read_npz(cases_path), cases_path)["trajectory"]
+    heads = build_cases(CasesConfig(source="predictions", data=cfg.predictions, n=0))["trajectory"]   # what it should be
     N, K = data["pred"].shape[:2]
-    t = lambda k: torch.as_tensor(data[k], dtype=torch.float32) if k in data else None
-    tau = inputs_from_predictions(t("obs"), t("pred"), float(data["fps"]), t("obs_pose"))[0].flatten(0, 1).numpy()
     s = r[cfg.rollout_label]
-    if (s.shape != (len(cases["trajectory"]),) or cases["trajectory"].shape != tau.shape
-            or not np.allclose(cases["trajectory"], tau, atol=1e-5)):
+    if (s.shape != (N * K,) or rolled.shape != heads.shape or heads.shape[0] != N * K
+            or not np.allclose(rolled, heads, atol=1e-5)):
         poses = (" (with poses, `cases` leaves out the heads of samples without a last pose: every sample needs one)"
                  if "obs_pose" in data else "")
         raise DataError(f"{cfg.rollouts}: its {len(s)} rollouts of {cases_path} are not the {N} x {K} heads of "

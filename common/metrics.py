@@ -189,7 +189,7 @@ def prediction_metrics(data, locoval="", lambdas=(), true_fps=0.0, filter_rule="
     if not locoval and measured is None:
         return out, None
     if locoval and measured is not None:
-        raise ValueError("prediction_metrics: one judge, a LocoVal or measured scores, not both")
+        raise DataError("metrics: give one judge, a LocoVal (--locoval) or rollouts (--rollouts), not both")
     scores = measured
     if locoval:
         from common.locoval import load_locoval, score_predictions
