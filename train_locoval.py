@@ -52,7 +52,7 @@ from common.windows import real_futures
 @dataclasses.dataclass
 class Config:
     policy: str = "checkpoints/locomotion.pt"  # the humanoid whose rollouts label the pairs
-    cache: str = "out/locoval_pairs.npz"  # labelled pairs, reused while policy and settings match
+    cache: str = "out/locoval_pairs.npz"  # labelled pairs, reused while policy and settings match (more pairs: only the new ones labelled)
     out_dir: str = "out/locoval"     # folder of locoval_<variant>.pt, the report and figures
     variants: tuple = VARIANTS       # inputs: traj (tau_f), traj_vel (+ v_root0), traj_vel_pose (+ j0)
     label: str = "plausibility"      # the measured score learned: plausibility (the seed's) |
@@ -171,19 +171,33 @@ SAMPLING = ("n_pairs", "n_test", "p_real", "p_unaligned", "p_jagged", "p_dataset
                                                   # files are named, not hashed: a remade file is not seen)
 
 
+INPUTS = ("traj", "vel", "pose", "source")        # a split's pair arrays in the cache; the rest are its labels
+
+
 def build_cache(cfg):
     """Sample and label the training and held-out pairs, or reuse the cache if the same policy
-    labelled it from pairs drawn with the same settings."""
+    labelled it from pairs drawn with the same settings. A cache of fewer pairs (n_pairs or n_test
+    raised, nothing else changed) keeps its labels: pairs are drawn one after another, so its pairs
+    are the first of the new draw, and only the rest are rolled out."""
     pid = policy_id(cfg.policy)
-    sampling = json.dumps({k: getattr(cfg, k) for k in SAMPLING + ("eth_ucy",) * cfg.eth_ucy_train}, sort_keys=True)
+    settings = lambda **kw: json.dumps({k: kw.get(k, getattr(cfg, k)) for k in SAMPLING + ("eth_ucy",) * cfg.eth_ucy_train},
+                                       sort_keys=True)
+    sampling, old = settings(), {}
     if os.path.exists(cfg.cache):
         data = read_npz(cfg.cache)
         labelled = all(f"{s}_{p}{k}" in data for s in ("train", "test") for p in ("", "nopose_") for k in LABELS)
         if same_policy(data.get("policy"), pid) and str(data.get("sampling")) == sampling and labelled:
             print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
             return data
-        print(f"train_locoval: {cfg.cache} was labelled by {data.get('policy')} with other pair settings "
-              f"or another policy than {pid}: relabelling")
+        n_old = {s: len(data.get(f"{s}_traj", ())) for s in ("train", "test")}
+        if (same_policy(data.get("policy"), pid) and labelled and n_old["train"] <= cfg.n_pairs
+                and n_old["test"] <= cfg.n_test and str(data.get("sampling")) == settings(n_pairs=n_old["train"],
+                                                                                         n_test=n_old["test"])):
+            print(f"train_locoval: {cfg.cache} holds {n_old['train']} + {n_old['test']} of these pairs: labelling the rest")
+            old = data
+        else:
+            print(f"train_locoval: {cfg.cache} was labelled by {data.get('policy')} with other pair settings "
+                  f"or another policy than {pid}: relabelling")
     real = [real_futures(cfg.real_paths, POINTS)] if cfg.real_paths else []
     poses = None
     if cfg.eth_ucy_train:
@@ -199,8 +213,16 @@ def build_cache(cfg):
     for name, n, seed in splits(cfg):
         rng = np.random.default_rng(seed)
         traj, vel, pose, source = sample_pairs(n, rng, cfg, states, real, poses)
-        data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose, f"{name}_source": source,
-                     **{f"{name}_{k}": v for k, v in rollout_labels(cfg, traj, vel, pose, seed).items()}})
+        m = len(old.get(f"{name}_traj", ()))                 # pairs labelled already (the first m)
+        if m and not all(np.array_equal(old[f"{name}_{k}"], v[:m]) for k, v in
+                         zip(INPUTS, (traj, vel, pose, source))):
+            raise DataError(f"{cfg.cache}: its {name} pairs are not the first of this draw (were the files "
+                            f"of real_paths or poses remade?): delete it to relabel")
+        known = {k: v for k, v in old.items() if k.startswith(f"{name}_") and k[len(name) + 1:] not in INPUTS}
+        if m < n:                   # a label depends on its pair only (the start phase is fixed), not on its index
+            new = rollout_labels(cfg, traj[m:], vel[m:], pose[m:], seed)
+            known = {f"{name}_{k}": np.concatenate([known[f"{name}_{k}"], v]) if m else v for k, v in new.items()}
+        data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose, f"{name}_source": source, **known})
     atomic_save_npz(cfg.cache, **data)
     return data
 

@@ -109,6 +109,38 @@ def test_metrics_hand_cases():
     assert set(edits) == {*train_locoval.IMPOSSIBLE, "zigzag_0.3m", "x2_speed"} and edits["teleport"].shape == (3, 13, 2)
 
 
+def test_a_cache_of_fewer_pairs_keeps_its_labels_and_labels_only_the_rest(tmp_path, chdir_repo, monkeypatch):
+    """n_pairs / n_test raised, nothing else: the cached pairs are the first of the new draw, their
+    labels are kept, only the new pairs are rolled out, and the cache equals one labelled afresh."""
+    import dataclasses
+    import train_locomotion
+    from common.policy import LocomotionPolicy
+    policy = tmp_path / "p.pt"
+    p = LocomotionPolicy()
+    train_locomotion.warm_start(p, train_locomotion.pretrained_prefix(train_locomotion.Config()))
+    torch.save({"kind": "locomotion_policy", "policy": p.state_dict(), "iteration": 0}, policy)
+    cfg = train_locoval.Config(policy=str(policy), cache=str(tmp_path / "small.npz"), n_pairs=6, n_test=3, workers=1,
+                               real_paths=("demo/demo_tracks.npz",))
+    small = train_locoval.build_cache(cfg)
+    fresh = train_locoval.build_cache(dataclasses.replace(cfg, cache=str(tmp_path / "fresh.npz"), n_pairs=10))
+    rolled, rollout_cases = [], train_locoval.rollout_cases
+    monkeypatch.setattr(train_locoval, "rollout_cases", lambda *a, **k: rolled.append(len(a[1])) or rollout_cases(*a, **k))
+    grown = train_locoval.build_cache(dataclasses.replace(cfg, n_pairs=10))
+    assert rolled == [4, 4]                                          # 4 new training pairs, from j0 and pose-less
+    assert set(grown) == set(fresh) and str(grown["sampling"]) == str(fresh["sampling"])
+    for k, v in fresh.items():
+        if k.startswith("train_") and k[6:] not in train_locoval.INPUTS:
+            assert np.array_equal(grown[k][:6], small[k]) and np.allclose(grown[k], v, atol=1e-4), k
+        elif k not in ("policy", "sampling"):
+            assert np.array_equal(grown[k], v), k
+    assert train_locoval.build_cache(dataclasses.replace(cfg, n_pairs=10))["train_traj"].shape == (10, 13, 2)
+    assert rolled == [4, 4]                                          # now reused whole
+    bad = dict(small); bad["train_traj"] = bad["train_traj"] + 1.0   # pairs that are not the draw's first
+    atomic_save_npz(tmp_path / "small.npz", **bad)
+    with pytest.raises(DataError, match="not the first of this draw"):
+        train_locoval.build_cache(dataclasses.replace(cfg, n_pairs=10))
+
+
 def test_tiny_training_run_caches_and_scores(tmp_path, chdir_repo):
     import train_locomotion
     from common.policy import LocomotionPolicy
