@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: every stage in sequence on the embedded demo data, ending with the results table.
 #   bash run_all.sh              the long stages from the committed checkpoints (a few minutes)
-#   bash run_all.sh --retrain    retrain the LocoVal (rollout labels by checkpoints/locomotion.pt, ~50 min) and both HTP models
+#   bash run_all.sh --retrain    retrain the LocoVals (rollout labels by checkpoints/locomotion.pt, ~2.5 h) and both HTP models
 # (How the humanoid itself was trained: checkpoints/README.md.) Outputs in out/.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -28,9 +28,10 @@ LOCOVAL=checkpoints/locoval_traj_vel_pose.pt
 HTP0=checkpoints/htp_demo_alpha0.pt
 HTP1=checkpoints/htp_demo_emloco.pt
 if [ $RETRAIN = 1 ]; then
-    echo "== 4/6 train_locoval: label pairs by rollouts of the humanoid, train the three variants"
+    echo "== 4/6 train_locoval: label pairs by rollouts of the humanoid, train the LocoVals (traj, traj_vel; pose)"
     $PY train_locoval.py --config configs/train_locoval_committed.yaml --out-dir out/locoval
-    LOCOVAL=out/locoval/locoval_traj_vel_pose.pt
+    $PY train_locoval.py --config configs/train_locoval_pose.yaml --out-dir out/locoval_pose
+    LOCOVAL=out/locoval_pose/locoval_traj_vel_pose.pt
     echo "== 5/6 train_htp: 20 heads, alpha = 0 and EmLoco (alpha = $ALPHA)"
     HTP0=out/htp_demo_alpha0.pt; HTP1=out/htp_demo_emloco.pt
     $PY train_htp.py --config configs/htp_demo.yaml --heads 20 --locoval $LOCOVAL --alpha 0 --out $HTP0

@@ -552,7 +552,7 @@ readme() {   # the text between <!-- table:NAME --> and <!-- /table:NAME --> = $
 import glob, os, re
 results, target = os.environ["RESULTS"], os.environ["TARGET"]
 text = open("README.md").read()
-for path in sorted(glob.glob(f"{results}/*.md")) + ["checkpoints/locoval_report.md"]:
+for path in sorted(glob.glob(f"{results}/*.md")) + ["checkpoints/locoval_report.md", "checkpoints/locoval_pose_report.md"]:
     name = os.path.splitext(os.path.basename(path))[0]
     start, end = f"<!-- table:{name} -->", f"<!-- /table:{name} -->"
     if start in text:

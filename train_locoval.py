@@ -176,9 +176,10 @@ INPUTS = ("traj", "vel", "pose", "source")        # a split's pair arrays in the
 
 def build_cache(cfg):
     """Sample and label the training and held-out pairs, or reuse the cache if the same policy
-    labelled it from pairs drawn with the same settings. A cache of fewer pairs (n_pairs or n_test
-    raised, nothing else changed) keeps its labels: pairs are drawn one after another, so its pairs
-    are the first of the new draw, and only the rest are rolled out."""
+    labelled it from pairs drawn with the same settings. Pairs are drawn one after another, so with
+    nothing else changed a cache of more pairs (n_pairs or n_test lowered) holds these pairs as its
+    first (they are read, the file kept), and a cache of fewer pairs keeps its labels (only the rest
+    are rolled out)."""
     pid = policy_id(cfg.policy)
     settings = lambda **kw: json.dumps({k: kw.get(k, getattr(cfg, k)) for k in SAMPLING + ("eth_ucy",) * cfg.eth_ucy_train},
                                        sort_keys=True)
@@ -190,9 +191,15 @@ def build_cache(cfg):
             print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
             return data
         n_old = {s: len(data.get(f"{s}_traj", ())) for s in ("train", "test")}
-        if (same_policy(data.get("policy"), pid) and labelled and n_old["train"] <= cfg.n_pairs
-                and n_old["test"] <= cfg.n_test and str(data.get("sampling")) == settings(n_pairs=n_old["train"],
-                                                                                         n_test=n_old["test"])):
+        n = {name: k for name, k, _ in splits(cfg)}
+        same_draw = (same_policy(data.get("policy"), pid) and labelled
+                     and str(data.get("sampling")) == settings(n_pairs=n_old["train"], n_test=n_old["test"]))
+        if same_draw and all(n_old[s] >= n[s] for s in n):
+            print(f"train_locoval: reusing the first {n['train']} + {n['test']} of the {n_old['train']} + "
+                  f"{n_old['test']} labelled pairs of {cfg.cache} ({pid})")
+            return {"policy": data["policy"], "sampling": np.asarray(sampling),
+                    **{k: v[:n[k.split("_")[0]]] for k, v in data.items() if k not in ("policy", "sampling")}}
+        if same_draw and all(n_old[s] <= n[s] for s in n):
             print(f"train_locoval: {cfg.cache} holds {n_old['train']} + {n_old['test']} of these pairs: labelling the rest")
             old = data
         else:

@@ -28,6 +28,7 @@ patience: 0
 batch: 64
 lr: 0.0001
 grad_clip: 1.0
+precision: fp32
 device: auto
 out: out/tables/demo_k20/alpha1_seed0.pt
 resume: true

@@ -1,12 +1,10 @@
 policy: checkpoints/locomotion.pt
 cache: out/locoval_pairs.npz
-out_dir: out/locoval_test
+out_dir: out/locoval_pose
 variants:
-- traj
-- traj_vel
 - traj_vel_pose
 label: plausibility
-n_pairs: 12000
+n_pairs: 60000
 n_test: 2000
 p_real: 0.3
 p_unaligned: 0.5
@@ -21,12 +19,13 @@ workers: 0
 hidden:
 - 256
 - 256
-ensemble: 1
+- 256
+ensemble: 5
 lr: 0.001
 weight_decay: 0.0001
 epochs: 150
 batch: 256
 val_fraction: 0.1
 eth_ucy: ../shared/data/eth_ucy
-eth_role: test
+eth_role: val
 seed: 0

@@ -8,7 +8,7 @@ import torch
 import evaluate
 import train_locoval
 from common import rollouts
-from common.io import DataError, atomic_save_npz
+from common.io import DataError, atomic_save_npz, read_npz
 from common.locoval import VARIANTS, LocoVal, LocoValEnsemble, heading, inputs_from_predictions, load_locoval
 
 
@@ -109,9 +109,10 @@ def test_metrics_hand_cases():
     assert set(edits) == {*train_locoval.IMPOSSIBLE, "zigzag_0.3m", "x2_speed"} and edits["teleport"].shape == (3, 13, 2)
 
 
-def test_a_cache_of_fewer_pairs_keeps_its_labels_and_labels_only_the_rest(tmp_path, chdir_repo, monkeypatch):
+def test_a_cache_of_fewer_pairs_keeps_its_labels_and_one_of_more_serves_its_first(tmp_path, chdir_repo, monkeypatch):
     """n_pairs / n_test raised, nothing else: the cached pairs are the first of the new draw, their
-    labels are kept, only the new pairs are rolled out, and the cache equals one labelled afresh."""
+    labels are kept, only the new pairs are rolled out, and the cache equals one labelled afresh.
+    Lowered again: the first pairs of the bigger cache are read, equal to the small labelling, and the file is kept."""
     import dataclasses
     import train_locomotion
     from common.policy import LocomotionPolicy
@@ -135,6 +136,12 @@ def test_a_cache_of_fewer_pairs_keeps_its_labels_and_labels_only_the_rest(tmp_pa
             assert np.array_equal(grown[k], v), k
     assert train_locoval.build_cache(dataclasses.replace(cfg, n_pairs=10))["train_traj"].shape == (10, 13, 2)
     assert rolled == [4, 4]                                          # now reused whole
+    first = train_locoval.build_cache(dataclasses.replace(cfg, cache=str(tmp_path / "fresh.npz")))   # 6 of its 10
+    assert rolled == [4, 4] and set(first) == set(small)             # no rollout
+    for k, v in small.items():
+        assert (np.allclose(first[k], v, atol=1e-4) if k[6:] not in train_locoval.INPUTS and k.startswith("train_")
+                else np.array_equal(first[k], v)), k
+    assert len(read_npz(tmp_path / "fresh.npz")["train_traj"]) == 10   # the bigger cache is kept
     bad = dict(small); bad["train_traj"] = bad["train_traj"] + 1.0   # pairs that are not the draw's first
     atomic_save_npz(tmp_path / "small.npz", **bad)
     with pytest.raises(DataError, match="not the first of this draw"):
