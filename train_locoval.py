@@ -52,7 +52,7 @@ from common.windows import real_futures
 @dataclasses.dataclass
 class Config:
     policy: str = "checkpoints/locomotion.pt"  # the humanoid whose rollouts label the pairs
-    cache: str = "out/locoval_pairs.npz"  # labelled pairs, reused while policy and settings match (more pairs: only the new ones labelled)
+    cache: str = "out/locoval_pairs.npz"  # labelled pairs, reused while policy and settings match (up to n_pairs / n_test; more: only the new ones labelled)
     out_dir: str = "out/locoval"     # folder of locoval_<variant>.pt, the report and figures
     variants: tuple = VARIANTS       # inputs: traj (tau_f), traj_vel (+ v_root0), traj_vel_pose (+ j0)
     label: str = "plausibility"      # the measured score learned: plausibility (the seed's) |
@@ -176,61 +176,56 @@ INPUTS = ("traj", "vel", "pose", "source")        # a split's pair arrays in the
 
 def build_cache(cfg):
     """Sample and label the training and held-out pairs, or reuse the cache if the same policy
-    labelled it from pairs drawn with the same settings. Pairs are drawn one after another, so with
-    nothing else changed a cache of more pairs (n_pairs or n_test lowered) holds these pairs as its
-    first (they are read, the file kept), and a cache of fewer pairs keeps its labels (only the rest
-    are rolled out)."""
+    labelled it from pairs drawn with the same settings but their numbers. Pairs are drawn one
+    after another, so a cache's pairs are the first of a longer draw: per split, a cache of more
+    pairs is read up to n (the file kept whole), one of fewer keeps its labels and only the rest are
+    rolled out. A cache of other settings or another policy is not overwritten: a DataError."""
     pid = policy_id(cfg.policy)
     settings = lambda **kw: json.dumps({k: kw.get(k, getattr(cfg, k)) for k in SAMPLING + ("eth_ucy",) * cfg.eth_ucy_train},
                                        sort_keys=True)
-    sampling, old = settings(), {}
-    if os.path.exists(cfg.cache):
-        data = read_npz(cfg.cache)
-        labelled = all(f"{s}_{p}{k}" in data for s in ("train", "test") for p in ("", "nopose_") for k in LABELS)
-        if same_policy(data.get("policy"), pid) and str(data.get("sampling")) == sampling and labelled:
-            print(f"train_locoval: reusing labelled pairs {cfg.cache} ({pid})")
-            return data
-        n_old = {s: len(data.get(f"{s}_traj", ())) for s in ("train", "test")}
-        n = {name: k for name, k, _ in splits(cfg)}
-        same_draw = (same_policy(data.get("policy"), pid) and labelled
-                     and str(data.get("sampling")) == settings(n_pairs=n_old["train"], n_test=n_old["test"]))
-        if same_draw and all(n_old[s] >= n[s] for s in n):
-            print(f"train_locoval: reusing the first {n['train']} + {n['test']} of the {n_old['train']} + "
-                  f"{n_old['test']} labelled pairs of {cfg.cache} ({pid})")
-            return {"policy": data["policy"], "sampling": np.asarray(sampling),
-                    **{k: v[:n[k.split("_")[0]]] for k, v in data.items() if k not in ("policy", "sampling")}}
-        if same_draw and all(n_old[s] <= n[s] for s in n):
-            print(f"train_locoval: {cfg.cache} holds {n_old['train']} + {n_old['test']} of these pairs: labelling the rest")
-            old = data
-        else:
-            print(f"train_locoval: {cfg.cache} was labelled by {data.get('policy')} with other pair settings "
-                  f"or another policy than {pid}: relabelling")
-    real = [real_futures(cfg.real_paths, POINTS)] if cfg.real_paths else []
-    poses = None
-    if cfg.eth_ucy_train:
-        t = role_futures(cfg.eth_ucy, "train")["trajectory"]         # (N, 13, 2)
-        real.append(t - t[:, :1])
-    real = np.concatenate(real) if real else None
-    if cfg.poses:
-        d = load(cfg.poses, "poses")
-        keep = d["pose_valid"] & (d["split"] == "train")
-        poses = heading_aligned(d["pose"][keep].astype(np.float64))
+    old = read_npz(cfg.cache) if os.path.exists(cfg.cache) else {}
+    n_old = {name: len(old.get(f"{name}_traj", ())) for name, _, _ in splits(cfg)}   # pairs labelled in the cache
+    if old and not (same_policy(old.get("policy"), pid)
+                    and str(old.get("sampling")) == settings(n_pairs=n_old["train"], n_test=n_old["test"])):
+        raise DataError(f"{cfg.cache}: pairs labelled by {old.get('policy')} with other settings than these "
+                        f"({pid}); name another --cache, or delete it to relabel")
+    if old and not all(f"{s}_{p}{k}" in old for s in n_old for p in ("", "nopose_") for k in LABELS):
+        print(f"train_locoval: {cfg.cache} lacks labels of this version: relabelling its pairs")
+        old, n_old = {}, dict.fromkeys(n_old, 0)
+    real = poses = None
+    if any(n_old[name] < n for name, n, _ in splits(cfg)):
+        real = [real_futures(cfg.real_paths, POINTS)] if cfg.real_paths else []
+        if cfg.eth_ucy_train:
+            t = role_futures(cfg.eth_ucy, "train")["trajectory"]         # (N, 13, 2)
+            real.append(t - t[:, :1])
+        real = np.concatenate(real) if real else None
+        if cfg.poses:
+            d = load(cfg.poses, "poses")
+            keep = d["pose_valid"] & (d["split"] == "train")
+            poses = heading_aligned(d["pose"][keep].astype(np.float64))
     states = InitialStates()
-    data = {"policy": np.asarray(pid), "sampling": np.asarray(sampling)}
+    kept, data = {}, {"policy": np.asarray(old.get("policy", pid)), "sampling": np.asarray(settings())}
     for name, n, seed in splits(cfg):
-        rng = np.random.default_rng(seed)
-        traj, vel, pose, source = sample_pairs(n, rng, cfg, states, real, poses)
-        m = len(old.get(f"{name}_traj", ()))                 # pairs labelled already (the first m)
-        if m and not all(np.array_equal(old[f"{name}_{k}"], v[:m]) for k, v in
-                         zip(INPUTS, (traj, vel, pose, source))):
-            raise DataError(f"{cfg.cache}: its {name} pairs are not the first of this draw (were the files "
-                            f"of real_paths or poses remade?): delete it to relabel")
-        known = {k: v for k, v in old.items() if k.startswith(f"{name}_") and k[len(name) + 1:] not in INPUTS}
-        if m < n:                   # a label depends on its pair only (the start phase is fixed), not on its index
-            new = rollout_labels(cfg, traj[m:], vel[m:], pose[m:], seed)
-            known = {f"{name}_{k}": np.concatenate([known[f"{name}_{k}"], v]) if m else v for k, v in new.items()}
-        data.update({f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose, f"{name}_source": source, **known})
-    atomic_save_npz(cfg.cache, **data)
+        m = n_old[name]
+        split = {k: v for k, v in old.items() if k.startswith(f"{name}_")}
+        if m >= n:
+            print(f"train_locoval: {name}: the first {n} of the {m} labelled pairs of {cfg.cache} ({pid})")
+        else:
+            traj, vel, pose, source = sample_pairs(n, np.random.default_rng(seed), cfg, states, real, poses)
+            if m and not all(np.array_equal(old[f"{name}_{k}"], v[:m]) for k, v in
+                             zip(INPUTS, (traj, vel, pose, source))):
+                raise DataError(f"{cfg.cache}: its {name} pairs are not the first of this draw (were the files "
+                                f"of real_paths or poses remade?): delete it to relabel")
+            print(f"train_locoval: {name}: {m} of {n} pairs labelled in {cfg.cache}, rolling out the rest ({pid})")
+            new = rollout_labels(cfg, traj[m:], vel[m:], pose[m:], seed)   # a label depends on its pair only
+            split = {f"{name}_traj": traj, f"{name}_vel": vel, f"{name}_pose": pose, f"{name}_source": source,
+                     **{f"{name}_{k}": np.concatenate([split[f"{name}_{k}"], v]) if m else v for k, v in new.items()}}
+        kept.update(split)                                   # the file: each split's longer draw
+        data.update({k: v[:n] for k, v in split.items()})
+    if any(n_old[name] < n for name, n, _ in splits(cfg)):
+        n_kept = {name: len(kept[f"{name}_traj"]) for name, _, _ in splits(cfg)}
+        atomic_save_npz(cfg.cache, policy=np.asarray(pid), sampling=np.asarray(
+            settings(n_pairs=n_kept["train"], n_test=n_kept["test"])), **kept)
     return data
 
 

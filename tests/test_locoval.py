@@ -112,7 +112,8 @@ def test_metrics_hand_cases():
 def test_a_cache_of_fewer_pairs_keeps_its_labels_and_one_of_more_serves_its_first(tmp_path, chdir_repo, monkeypatch):
     """n_pairs / n_test raised, nothing else: the cached pairs are the first of the new draw, their
     labels are kept, only the new pairs are rolled out, and the cache equals one labelled afresh.
-    Lowered again: the first pairs of the bigger cache are read, equal to the small labelling, and the file is kept."""
+    Lowered again: the first pairs of the bigger cache are read, equal to the small labelling, and the file is kept;
+    per split (fewer training, more held-out pairs). Other pair settings: a DataError, the cache untouched."""
     import dataclasses
     import train_locomotion
     from common.policy import LocomotionPolicy
@@ -142,6 +143,14 @@ def test_a_cache_of_fewer_pairs_keeps_its_labels_and_one_of_more_serves_its_firs
         assert (np.allclose(first[k], v, atol=1e-4) if k[6:] not in train_locoval.INPUTS and k.startswith("train_")
                 else np.array_equal(first[k], v)), k
     assert len(read_npz(tmp_path / "fresh.npz")["train_traj"]) == 10   # the bigger cache is kept
+    mixed = train_locoval.build_cache(dataclasses.replace(cfg, cache=str(tmp_path / "fresh.npz"), n_test=5))
+    assert rolled == [4, 4, 2, 2]                                    # per split: only the 2 new held-out pairs
+    assert len(mixed["train_traj"]) == 6 and len(mixed["test_traj"]) == 5 and len(mixed["test_success"]) == 5
+    kept = read_npz(tmp_path / "fresh.npz")
+    assert len(kept["train_traj"]) == 10 and len(kept["test_nopose_success"]) == 5   # each split's longer draw kept
+    with pytest.raises(DataError, match="other settings"):          # another draw is not written over the cache
+        train_locoval.build_cache(dataclasses.replace(cfg, cache=str(tmp_path / "fresh.npz"), p_real=0.9))
+    assert len(read_npz(tmp_path / "fresh.npz")["train_traj"]) == 10
     bad = dict(small); bad["train_traj"] = bad["train_traj"] + 1.0   # pairs that are not the draw's first
     atomic_save_npz(tmp_path / "small.npz", **bad)
     with pytest.raises(DataError, match="not the first of this draw"):
