@@ -2,7 +2,7 @@
 and inference latency per sample, side by side in one run, on the demo windows; then the peak
 memory (max RSS) of each stage, each run as its own process on the demo data.
 
-    python benchmarks/bench_htp.py [--data out/demo_poses_filtered.npz] [--eth-ucy DIR] [--steps 20] [--repeats 2] [--no-memory]
+    python benchmarks/bench_htp.py [--data out/demo_poses_filtered.npz] [--eth-ucy DIR] [--steps 20] [--rounds 5] [--no-memory]
 """
 import argparse
 import os
@@ -75,7 +75,8 @@ def main():
     ap.add_argument("--eth-ucy", default=os.path.join(REPO, "..", "shared", "data", "eth_ucy", "zara1"),
                     help="a leave-one-out ETH/UCY folder for the ETH/UCY row (left out when absent)")
     ap.add_argument("--steps", type=int, default=20, help="timed steps at a row's old batch (new: as many samples)")
-    ap.add_argument("--repeats", type=int, default=2, help="old and new measured in turn this many times; the best kept")
+    ap.add_argument("--rounds", type=int, default=5, help="old and new measured in turn this many times; each round's "
+                    "ratio kept, the median reported with the lowest and highest (one round's rate moves by up to 20 %% here)")
     ap.add_argument("--no-memory", action="store_true")
     a = ap.parse_args()
     if not os.path.exists(a.data):
@@ -86,8 +87,8 @@ def main():
           f"clip, Adam), {torch.get_num_threads()} threads; old = PyTorch's encoder layers, every token through "
           f"the last one (the code before issue 34); new = the first token only there (common/htp.py first_token; "
           f"in bf16 its layers written out), same weights and outputs; old is always fp32 at the row's first batch:\n")
-    print("| data, setting | old samples/s | new samples/s | new / old |")
-    print("| --- | --- | --- | --- |")
+    print(f"| data, setting | old samples/s | new samples/s | new / old, median of {a.rounds} rounds | lowest - highest round |")
+    print("| --- | --- | --- | --- | --- |")
     runs = [(f"demo ({len(demo['obs'])} windows, 9 + 12, poses), batch 64, K = {k}, {name}", demo, 9, k, lv, 64, 64, "fp32")
             for k in (1, 20) for name, lv in (("L_T", None), ("L_T + alpha L_E", locoval))]
     if os.path.isdir(a.eth_ucy):
@@ -98,12 +99,14 @@ def main():
     else:
         print(f"(no {a.eth_ucy}: the ETH/UCY row is left out)")
     for name, w, obs_len, heads, lv, batch_old, batch, precision in runs:
-        old, new = 0.0, 0.0
-        for _ in range(a.repeats):                 # in turn, so that a slow spell of the machine hits both
-            old = max(old, training_rate(w, obs_len, heads, lv, a.steps, batch_old, plain=True))
-            new = max(new, training_rate(w, obs_len, heads, lv, max(1, a.steps * batch_old // batch), batch,
-                                         precision=precision))
-        print(f"| {name} | {old:.0f} | {new:.0f} | {new / old:.2f} |")
+        old, new = [], []
+        for _ in range(a.rounds):                  # in turn, so that a slow spell of the machine hits both
+            old.append(training_rate(w, obs_len, heads, lv, a.steps, batch_old, plain=True))
+            new.append(training_rate(w, obs_len, heads, lv, max(1, a.steps * batch_old // batch), batch,
+                                     precision=precision))
+        ratio = np.array(new) / np.array(old)                       # one per round
+        print(f"| {name} | {np.median(old):.0f} | {np.median(new):.0f} | {np.median(ratio):.2f} | "
+              f"{ratio.min():.2f} - {ratio.max():.2f} |")
     w = demo
     print("\n| inference | ms per sample (batch 1) | ms per sample (batch 256) |")
     print("| --- | --- | --- |")
