@@ -192,8 +192,10 @@ def build_cache(cfg):
     if old and not all(f"{s}_{p}{k}" in old for s in n_old for p in ("", "nopose_") for k in LABELS):
         print(f"train_locoval: {cfg.cache} lacks labels of this version: relabelling its pairs")
         old, n_old = {}, dict.fromkeys(n_old, 0)
-    real = poses = None
-    if any(n_old[name] < n for name, n, _ in splits(cfg)):
+    grow = any(n_old[name] < n for name, n, _ in splits(cfg))      # some pairs to draw and roll out
+    real = poses = states = None
+    if grow:
+        states = InitialStates()
         real = [real_futures(cfg.real_paths, POINTS)] if cfg.real_paths else []
         if cfg.eth_ucy_train:
             t = role_futures(cfg.eth_ucy, "train")["trajectory"]         # (N, 13, 2)
@@ -203,7 +205,6 @@ def build_cache(cfg):
             d = load(cfg.poses, "poses")
             keep = d["pose_valid"] & (d["split"] == "train")
             poses = heading_aligned(d["pose"][keep].astype(np.float64))
-    states = InitialStates()
     kept, data = {}, {"policy": np.asarray(old.get("policy", pid)), "sampling": np.asarray(settings())}
     for name, n, seed in splits(cfg):
         m = n_old[name]
@@ -222,7 +223,7 @@ def build_cache(cfg):
                      **{f"{name}_{k}": np.concatenate([split[f"{name}_{k}"], v]) if m else v for k, v in new.items()}}
         kept.update(split)                                   # the file: each split's longer draw
         data.update({k: v[:n] for k, v in split.items()})
-    if any(n_old[name] < n for name, n, _ in splits(cfg)):
+    if grow:
         n_kept = {name: len(kept[f"{name}_traj"]) for name, _, _ in splits(cfg)}
         atomic_save_npz(cfg.cache, policy=np.asarray(pid), sampling=np.asarray(
             settings(n_pairs=n_kept["train"], n_test=n_kept["test"])), **kept)
